@@ -8,9 +8,19 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace wcsph::sim {
+
+// max(a, 0) and min(a, 0) without a branch (exact: a + |a| is 2a or 0); the pair loops call them
+// once per neighbour, where a data-dependent branch would mispredict half the time.
+inline double positive_part(double a) {
+  return 0.5 * (a + std::abs(a));
+}
+inline double negative_part(double a) {
+  return 0.5 * (a - std::abs(a));
+}
 
 template <int D>
 class CubicSplineKernel {
@@ -23,7 +33,8 @@ class CubicSplineKernel {
         sigma_(D == 2 ? 10.0 / (7.0 * std::numbers::pi * h * h)
                       : 1.0 / (std::numbers::pi * h * h * h)),
         quarter_sigma_(0.25 * sigma_),
-        grad_scale_(0.25 * sigma_ / (h * h)) {}
+        grad_scale_(0.25 * sigma_ / (h * h)),
+        grad_scale_h_(0.25 * sigma_ / h) {}
 
   double h() const { return h_; }
   double support() const { return 2.0 * h_; }
@@ -31,22 +42,31 @@ class CubicSplineKernel {
   // W = sigma/4 ((2-q)_+^3 - 4 (1-q)_+^3): both branches without a jump.
   double W(double r) const {
     const double q = r * inv_h_;
-    const double t1 = std::max(1.0 - q, 0.0);
-    const double t2 = std::max(2.0 - q, 0.0);
+    const double t1 = positive_part(1.0 - q);
+    const double t2 = positive_part(2.0 - q);
     return quarter_sigma_ * (t2 * t2 * t2 - 4.0 * t1 * t1 * t1);
   }
 
   // (dW/dr)/r = sigma/(4 h^2) (-12 + 9q) for q < 1, sigma/(4 h^2) (-3 (2-q)^2 / q) for q >= 1.
   double grad_factor(double r) const {
     const double q = r * inv_h_;
-    const double t2 = std::max(2.0 - q, 0.0);
+    const double t2 = positive_part(2.0 - q);
     const double inner = -12.0 + 9.0 * q;
     const double outer = -3.0 * t2 * t2 / std::max(q, 1.0);
     return grad_scale_ * (q < 1.0 ? inner : outer);
   }
 
+  // The same for r > 0 given 1/r, without a branch or a division (the pair loops):
+  // dW/dq = sigma/4 (12 (1-q)_+^2 - 3 (2-q)_+^2), so (dW/dr)/r = sigma/(4h) (...) / r.
+  double grad_factor(double r, double inv_r) const {
+    const double q = r * inv_h_;
+    const double t1 = positive_part(1.0 - q);
+    const double t2 = positive_part(2.0 - q);
+    return grad_scale_h_ * (12.0 * t1 * t1 - 3.0 * t2 * t2) * inv_r;
+  }
+
  private:
-  double h_, inv_h_, sigma_, quarter_sigma_, grad_scale_;
+  double h_, inv_h_, sigma_, quarter_sigma_, grad_scale_, grad_scale_h_;
 };
 
 template <int D>
@@ -66,16 +86,17 @@ class WendlandC2Kernel {
 
   double W(double r) const {
     const double q = r * inv_h_;
-    const double u = std::max(1.0 - 0.5 * q, 0.0);
+    const double u = positive_part(1.0 - 0.5 * q);
     const double u2 = u * u;
     return a_ * u2 * u2 * (2.0 * q + 1.0);
   }
 
   // dW/dq = -5 A q u^3, so (dW/dr)/r = -5 A u^3 / h^2.
   double grad_factor(double r) const {
-    const double u = std::max(1.0 - 0.5 * r * inv_h_, 0.0);
+    const double u = positive_part(1.0 - 0.5 * r * inv_h_);
     return grad_scale_ * u * u * u;
   }
+  double grad_factor(double r, double /*inv_r*/) const { return grad_factor(r); }
 
  private:
   double h_, inv_h_, a_, grad_scale_;

@@ -26,7 +26,7 @@ class UniformGrid {
   UniformGrid() = default;
   // Covers [lo, hi] with cells of size `cell`; at most max_cells cells (else invalid_argument).
   UniformGrid(const Vec& lo, const Vec& hi, double cell, std::size_t max_cells = 1u << 27)
-      : lo_(lo), inv_cell_(1.0 / cell) {
+      : lo_(lo), cell_(cell), inv_cell_(1.0 / cell) {
     std::size_t total = 1;
     for (int d = 0; d < D; ++d) {
       const double cells = std::ceil((hi[d] - lo[d]) * inv_cell_);
@@ -102,6 +102,100 @@ class UniformGrid {
     }
   }
 
+  // Calls f(begin, end) for contiguous ranges of sorted indices that together hold every point
+  // within `radius` of p (and some farther ones): for each row of cells along x whose y (and z)
+  // slab comes within radius of p, the x run of cells the ball crosses. With cells smaller than
+  // the radius (cell = radius / 2: 5^D cells) this visits about half the candidates of the
+  // 3^D-cell stencil. Border cells extend to infinity, so points outside the grid are found too;
+  // the slab gaps are shrunk by a hair so rounding never drops a point.
+  template <class F>
+  void for_each_range(const Vec& p, double radius, F&& f) const {
+    // in cell units p = cell c + u (u in [0, 1) inside the grid, beyond it outside); the cell at
+    // offset k >= 1 is k - u away, the one at -k is u + k - 1 away (border cells reach out)
+    std::array<int, D> c;
+    std::array<double, D> u;
+    for (int d = 0; d < D; ++d) {
+      const double t = (p[d] - lo_[d]) * inv_cell_;
+      const double cl = std::clamp(std::floor(t), 0.0, static_cast<double>(dims_[d] - 1));
+      c[d] = static_cast<int>(cl);
+      u[d] = t - cl;
+    }
+    const double rc = radius * inv_cell_, rc2 = rc * rc, slack = 1e-9;
+    const int reach = static_cast<int>(std::ceil(rc));
+    constexpr int kMaxReach = 7;
+    auto gap2 = [&](int d, int k) {
+      const double g = std::max((k > 0 ? k - u[d] : (k < 0 ? u[d] - 1.0 - k : 0.0)) - slack, 0.0);
+      return g * g;
+    };
+    // x run of a row: cells c + floor(u - w) .. c + floor(u + w), clamped to the grid; inside the
+    // grid (0 <= u < 1, w <= reach) the floors are truncations of positive numbers
+    const bool inside_x = u[0] >= 0.0 && u[0] < 1.0 && reach <= kMaxReach;
+    const double nx1 = static_cast<double>(dims_[0] - 1);
+    const int nxi = dims_[0] - 1, shift = kMaxReach + 1;
+    auto row = [&](std::uint32_t base, double rest2) {
+      const double w = std::sqrt(rest2) + slack;
+      std::uint32_t a, b;
+      if (inside_x) {
+        a = static_cast<std::uint32_t>(
+            std::max(c[0] + static_cast<int>(u[0] - w + shift) - shift, 0));
+        b = static_cast<std::uint32_t>(
+            std::min(c[0] + static_cast<int>(u[0] + w + shift) - shift, nxi));
+      } else {
+        a = static_cast<std::uint32_t>(std::clamp(c[0] + std::floor(u[0] - w), 0.0, nx1));
+        b = static_cast<std::uint32_t>(std::clamp(c[0] + std::floor(u[0] + w), 0.0, nx1));
+      }
+      f(cell_start_[base + a], cell_start_[base + b + 1]);
+    };
+    const std::uint32_t nx = static_cast<std::uint32_t>(dims_[0]);
+    const int y0 = std::max(c[1] - reach, 0), y1 = std::min(c[1] + reach, dims_[1] - 1);
+    if constexpr (D == 2) {
+      for (int y = y0; y <= y1; ++y) {
+        const double rest = rc2 - gap2(1, y - c[1]);
+        if (rest >= 0.0) row(static_cast<std::uint32_t>(y) * nx, rest);
+      }
+    } else {
+      std::array<double, 2 * kMaxReach + 1> gy2;
+      const bool cached = y1 - y0 < static_cast<int>(gy2.size());
+      if (cached)
+        for (int y = y0; y <= y1; ++y) gy2[y - y0] = gap2(1, y - c[1]);
+      const std::uint32_t ny = static_cast<std::uint32_t>(dims_[1]);
+      const int z0 = std::max(c[2] - reach, 0), z1 = std::min(c[2] + reach, dims_[2] - 1);
+      for (int z = z0; z <= z1; ++z) {
+        const double rz = rc2 - gap2(2, z - c[2]);
+        if (rz < 0.0) continue;
+        for (int y = y0; y <= y1; ++y) {
+          const double rest = rz - (cached ? gy2[y - y0] : gap2(1, y - c[1]));
+          if (rest >= 0.0) row((static_cast<std::uint32_t>(z) * ny + y) * nx, rest);
+        }
+      }
+    }
+  }
+
+  // Flags of the cells that hold a point within `radius` of one of pts (conservatively: every
+  // cell within ceil(radius / cell) cells of a point's cell).
+  std::vector<std::uint8_t> cells_near(const Vec* pts, std::size_t n, double radius) const {
+    std::vector<std::uint8_t> near(cell_count(), 0);
+    const int reach = static_cast<int>(std::ceil(radius * inv_cell_));
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto c = coords(pts[i]);
+      std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
+      for (int d = 0; d < D; ++d) {
+        lo[d] = std::max(c[d] - reach, 0);
+        hi[d] = std::min(c[d] + reach, dims_[d] - 1);
+      }
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) {
+            std::array<int, D> q;
+            q[0] = x;
+            q[1] = y;
+            if constexpr (D == 3) q[2] = z;
+            near[linear(q)] = 1;
+          }
+    }
+    return near;
+  }
+
   std::size_t memory_bytes() const {
     return (cell_start_.capacity() + fill_.capacity() + order_.capacity() + cell_of_.capacity()) *
            sizeof(std::uint32_t);
@@ -109,7 +203,7 @@ class UniformGrid {
 
  private:
   Vec lo_ = Vec::Zero();
-  double inv_cell_ = 1.0;
+  double cell_ = 1.0, inv_cell_ = 1.0;
   std::array<int, D> dims_{};
   std::vector<std::uint32_t> cell_start_, fill_, order_, cell_of_;
 };

@@ -18,7 +18,6 @@ namespace wcsph::sim {
 namespace {
 
 constexpr std::size_t kChunk = 256;     // fixed work unit: results never depend on threads
-constexpr long kReorderEvery = 8;       // steps between cell-order reorderings
 constexpr double kFixedDtFactor = 2.5;  // fixed_dt above this many limits is refused
 constexpr double kClampOffset = 0.25;   // put-back distance inside walls [dx]
 constexpr char kMagic[8] = {'W', 'C', 'S', 'P', 'H', 'S', '0', '1'};
@@ -308,6 +307,18 @@ double sound_speed(const Config& c) {
   return c.sound_factor * v;
 }
 
+// Neighbour-grid cell: half the support (5^D cells around a particle, about half the candidates
+// of 3^D cells of the support), or the support when the finer grid would hold more than 2^26
+// cells (a tank far larger than its water).
+template <int D>
+double grid_cell(const Config& c) {
+  const double support = 2.0 * c.smoothing_ratio * c.spacing;
+  double cells = 1.0;
+  for (int d = 0; d < D; ++d)
+    cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / (0.5 * support));
+  return cells <= static_cast<double>(1u << 26) ? 0.5 * support : support;
+}
+
 template <int D>
 double mean_neighbours_estimate(const Config& c) {
   const double r = 2.0 * c.smoothing_ratio;  // support in units of dx
@@ -317,10 +328,11 @@ double mean_neighbours_estimate(const Config& c) {
 // Per-particle bytes of the fluid arrays (matches Solver::memory_bytes up to vector slack).
 template <int D>
 std::size_t fluid_bytes(const Config& c) {
-  std::size_t b = 4 * sizeof(VecD<D>)          // x, v, a, sorted x
-                  + 3 * sizeof(double)         // rho, p, p / rho^2
-                  + 5 * sizeof(std::uint32_t)  // id, list begin / count (fluid, boundary)
-                  + 2 * sizeof(std::uint32_t)  // grid order + cell of
+  std::size_t b = 3 * sizeof(VecD<D>)             // x, v, a
+                  + (2 * D + 2) * sizeof(double)  // FluidState (x, p / rho^2, v, rho)
+                  + 3 * sizeof(double)            // rho, p, p / rho^2
+                  + 5 * sizeof(std::uint32_t)     // id, list begin / count (fluid, boundary)
+                  + 2 * sizeof(std::uint32_t)     // grid order + cell of
                   + sizeof(VecD<D>) + sizeof(double) + sizeof(std::uint32_t);  // reorder scratch
   if (c.density == DensityMethod::kContinuity) b += sizeof(double);
   b += static_cast<std::size_t>(1.5 * mean_neighbours_estimate<D>(c)) * sizeof(std::uint32_t);
@@ -333,12 +345,13 @@ ParticleEstimate estimate_d(const Config& c) {
   generate_fluid<D>(c, [&](const VecD<D>&, const Box&) { ++e.fluid; });
   const double support = 2.0 * c.smoothing_ratio * c.spacing;
   generate_boundary<D>(c, support, wall_layer<D>(c).offset, [&](const VecD<D>&) { ++e.boundary; });
+  const double cell = grid_cell<D>(c);
   double cells = 1.0;
   for (int d = 0; d < D; ++d)
-    cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / support);
+    cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / cell);
   e.bytes = e.fluid * fluid_bytes<D>(c) +
-            e.boundary * (sizeof(VecD<D>) + sizeof(double) + 2 * sizeof(std::uint32_t)) +
-            static_cast<std::size_t>(cells) * 4 * sizeof(std::uint32_t);
+            e.boundary * (2 * sizeof(VecD<D>) + 2 * sizeof(double) + 2 * sizeof(std::uint32_t)) +
+            static_cast<std::size_t>(cells) * (4 * sizeof(std::uint32_t) + 1);
   return e;
 }
 
@@ -379,8 +392,9 @@ Solver<D>::Solver(const Config& config)
 
   const double support = 2.0 * h_;
   const Vec glo = tank_lo_.array() - support, ghi = tank_hi_.array() + support;
-  grid_ = UniformGrid<D>(glo, ghi, support);
-  bgrid_ = UniformGrid<D>(glo, ghi, support);
+  const double cell = grid_cell<D>(cfg_);
+  grid_ = UniformGrid<D>(glo, ghi, cell);
+  bgrid_ = UniformGrid<D>(glo, ghi, cell);
 
   // fluid lattice
   const ParticleEstimate est = estimate_d<D>(cfg_);
@@ -417,7 +431,7 @@ Solver<D>::Solver(const Config& config)
   if (cfg_.density == DensityMethod::kContinuity) drho_.assign(n, 0.0);
   id_.resize(n);
   for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<std::uint32_t>(i);
-  sorted_x_.resize(n);
+  state_.resize(n);
   chunks_.resize((n + kChunk - 1) / kChunk);
   fbeg_.resize(n);
   fcnt_.resize(n);
@@ -439,7 +453,7 @@ Solver<D>::Solver(const Config& config)
       for (std::size_t k = b; k < e; ++k) {
         const Vec xk = bx_[k];
         double sum = 0.0;
-        bgrid_.for_each_range(xk, [&](std::uint32_t lb, std::uint32_t le) {
+        bgrid_.for_each_range(xk, support, [&](std::uint32_t lb, std::uint32_t le) {
           for (std::uint32_t l = lb; l < le; ++l) {
             const double r2 = (xk - bx_[l]).squaredNorm();
             if (r2 < support2_) sum += kernel.W(std::sqrt(r2));
@@ -449,6 +463,9 @@ Solver<D>::Solver(const Config& config)
       }
     });
   });
+  bnd_.resize(bx_.size());
+  for (std::size_t k = 0; k < bx_.size(); ++k) bnd_[k] = {bx_[k], bpsi_[k]};
+  bnear_ = bgrid_.cells_near(bx_.data(), bx_.size(), support);
 
   // forces of the initial state
   dispatch([&](const auto& kernel, auto V, auto S, auto C) {
@@ -493,11 +510,14 @@ void Solver<D>::dispatch(F&& f) const {
     with_kernel(wendland_);
 }
 
-// Cell-order reordering of every fluid array (locality of the gather loops).
+// Counting sort by cell and reordering of the fluid arrays into that order, every step (the
+// gather loops then walk neighbours nearly in memory order). The accelerations, pressures and
+// density rates are recomputed in the new order before anything reads them.
 template <int D>
-void Solver<D>::permute_to_cell_order() {
-  const auto& ord = grid_.order();
+void Solver<D>::sort_by_cell() {
   const std::size_t n = x_.size();
+  grid_.build(x_.data(), n);
+  const auto& ord = grid_.order();
   scratch_vec_.resize(n);
   scratch_d_.resize(n);
   scratch_id_.resize(n);
@@ -507,163 +527,175 @@ void Solver<D>::permute_to_cell_order() {
     });
     f.swap(scratch_vec_);
   };
-  auto perm_d = [&](std::vector<double>& f) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
-      for (std::size_t k = r.begin(); k != r.end(); ++k) scratch_d_[k] = f[ord[k]];
-    });
-    f.swap(scratch_d_);
-  };
   perm_vec(x_);
   perm_vec(v_);
-  perm_vec(a_);
-  perm_d(rho_);
-  perm_d(p_);
-  perm_d(pr_);
-  if (!drho_.empty()) perm_d(drho_);
-  for (std::size_t k = 0; k < n; ++k) scratch_id_[k] = id_[ord[k]];
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
+    for (std::size_t k = r.begin(); k != r.end(); ++k) {
+      scratch_d_[k] = rho_[ord[k]];
+      scratch_id_[k] = id_[ord[k]];
+    }
+  });
+  rho_.swap(scratch_d_);
   id_.swap(scratch_id_);
   grid_.set_order_identity();
 }
 
+// Neighbour lists of the particles [b, e) of chunk c: every fluid and boundary particle closer
+// than the support, in memory order. The rows of cells the support ball crosses are collected
+// first, then each row's candidates are tested; the compaction writes every candidate and
+// advances only on a hit (no branch).
 template <int D>
-void Solver<D>::search_neighbors() {
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t n = x_.size();
-  grid_.build(x_.data(), n);
-  if (step_ % kReorderEvery == 0) permute_to_cell_order();
-  const auto& ord = grid_.order();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
-    for (std::size_t k = r.begin(); k != r.end(); ++k) sorted_x_[k] = x_[ord[k]];
-  });
-  const double s2 = support2_;
-  // branchless compaction: every candidate is written, the count advances on a hit only
-  auto scan = [&](const UniformGrid<D>& grid, const Vec* pts, const std::uint32_t* map,
-                  const Vec& xi, std::uint32_t self, std::vector<std::uint32_t>& out) {
-    std::size_t cand = 0;
-    grid.for_each_range(xi, [&](std::uint32_t kb, std::uint32_t ke) { cand += ke - kb; });
+void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e) {
+  ChunkLists& L = chunks_[c];
+  L.fluid.clear();
+  L.boundary.clear();
+  const double R = 2.0 * h_, s2 = support2_;
+  struct Range {
+    std::uint32_t begin, end;
+  };
+  std::array<Range, 128> rows;  // (2 ceil(R / cell) + 1)^(D-1) <= 25 rows with cell = R / 2
+  auto scan = [&](const UniformGrid<D>& grid, const auto& pts, const Vec& xi, std::uint32_t self,
+                  std::vector<std::uint32_t>& out) {
+    std::size_t nrows = 0, cand = 0;
+    grid.for_each_range(xi, R, [&](std::uint32_t kb, std::uint32_t ke) {
+      if (kb != ke) rows[nrows++] = {kb, ke};
+      cand += ke - kb;
+    });
     std::size_t cnt = out.size();
     out.resize(cnt + cand);
     std::uint32_t* dst = out.data();
-    grid.for_each_range(xi, [&](std::uint32_t kb, std::uint32_t ke) {
-      for (std::uint32_t k = kb; k < ke; ++k) {
-        const std::uint32_t j = map ? map[k] : k;
-        dst[cnt] = j;
-        cnt += static_cast<std::size_t>(((xi - pts[k]).squaredNorm() < s2) & (j != self));
+    for (std::size_t r = 0; r < nrows; ++r)
+      for (std::uint32_t k = rows[r].begin; k < rows[r].end; ++k) {
+        dst[cnt] = k;
+        cnt += static_cast<std::size_t>(((xi - pts(k)).squaredNorm() < s2) & (k != self));
       }
-    });
     out.resize(cnt);
   };
   const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-  for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
-    ChunkLists& L = chunks_[c];
-    L.fluid.clear();
-    L.boundary.clear();
-    for (std::size_t i = b; i < e; ++i) {
-      const Vec xi = x_[i];
-      fbeg_[i] = static_cast<std::uint32_t>(L.fluid.size());
-      scan(grid_, sorted_x_.data(), ord.data(), xi, static_cast<std::uint32_t>(i), L.fluid);
-      fcnt_[i] = static_cast<std::uint32_t>(L.fluid.size()) - fbeg_[i];
-      bbeg_[i] = static_cast<std::uint32_t>(L.boundary.size());
-      scan(bgrid_, bx_.data(), nullptr, xi, none, L.boundary);
-      bcnt_[i] = static_cast<std::uint32_t>(L.boundary.size()) - bbeg_[i];
+  for (std::size_t i = b; i < e; ++i) {
+    const Vec xi = x_[i];
+    fbeg_[i] = static_cast<std::uint32_t>(L.fluid.size());
+    scan(
+        grid_, [&](std::uint32_t k) -> const Vec& { return x_[k]; }, xi,
+        static_cast<std::uint32_t>(i), L.fluid);
+    fcnt_[i] = static_cast<std::uint32_t>(L.fluid.size()) - fbeg_[i];
+    bbeg_[i] = static_cast<std::uint32_t>(L.boundary.size());
+    if (bnear_[bgrid_.linear(bgrid_.coords(xi))]) {
+      const auto at = [&](std::uint32_t k) -> const Vec& { return bnd_[k].x; };
+      scan(bgrid_, at, xi, none, L.boundary);
     }
-  });
-  neighbor_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    bcnt_[i] = static_cast<std::uint32_t>(L.boundary.size()) - bbeg_[i];
+  }
 }
 
-// Neighbour search, density (summation) or pressure from the integrated density (continuity),
-// then one fused pass of every active term.
+// One step's particle work in two passes over the neighbours, chunk by chunk:
+//   1. sort by cell; per chunk the neighbour lists, then the density (summation; the Shepard
+//      filter of the continuity density when due), the equation of state and the FluidState the
+//      force loop reads;
+//   2. every active term in one fused loop.
 template <int D>
 template <class K, bool kVisc, bool kSurf, bool kCont>
 void Solver<D>::evaluate(const K& kernel) {
-  search_neighbors();
+  using clock = std::chrono::steady_clock;
+  const auto t_begin = clock::now();
+  sort_by_cell();
   const std::size_t n = x_.size();
-  const double B = B_, inv_rho0 = 1.0 / rho0_, m = mass_;
+  const std::size_t nchunks = chunks_.size();
+  chunk_search_s_.assign(nchunks, 0.0);
+  chunk_total_s_.assign(nchunks, 0.0);
+  const double B = B_, inv_rho0 = 1.0 / rho0_, m = mass_, w0 = kernel.W(0.0);
   const bool clamp = cfg_.clamp_negative_pressure;
-  auto eos = [&](std::size_t i, double rho) {
+  auto eos = [&](std::size_t i) {
+    const double rho = rho_[i];
     const double r = rho * inv_rho0, r2 = r * r, r4 = r2 * r2;
     double p = B * (r4 * r2 * r - 1.0);
     if (clamp) p = std::max(p, 0.0);
     p_[i] = p;
     pr_[i] = p / (rho * rho);
+    state_[i] = {x_[i], pr_[i], v_[i], rho};
   };
+  const bool shepard = kCont && shepard_due_;
 
-  // continuity: Shepard filter of the integrated density every kShepardInterval steps
-  // (Colagrossi & Landrin 2003), rho_i = sum_j m W_ij / sum_j (m / rho_j) W_ij, which stops the
-  // drift of the continuity equation; gathered into scratch_d_, then copied.
-  if constexpr (kCont) {
-    if (shepard_due_) {
-      scratch_d_.resize(n);
-      for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
-        const ChunkLists& L = chunks_[c];
-        const double w0 = kernel.W(0.0);
-        for (std::size_t i = b; i < e; ++i) {
-          const Vec xi = x_[i];
-          double num = w0, den = w0 / rho_[i];
-          const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
-          for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; ++t) {
-            const double w = kernel.W((xi - x_[nb[t]]).norm());
-            num += w;
-            den += w / rho_[nb[t]];
-          }
-          scratch_d_[i] = num / den;
-        }
-      });
-      for_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) rho_[i] = scratch_d_[i];
-      });
-    }
-  }
-
-  // density
+  // pass 1: lists, density, equation of state
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
+    const auto t0 = clock::now();
+    search_chunk(c, b, e);
+    const auto t1 = clock::now();
     const ChunkLists& L = chunks_[c];
     for (std::size_t i = b; i < e; ++i) {
+      const Vec xi = x_[i];
+      const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
       if constexpr (!kCont) {
-        const Vec xi = x_[i];
-        double wf = kernel.W(0.0);
-        const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
+        double wf = w0;
         for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; ++t)
           wf += kernel.W((xi - x_[nb[t]]).norm());
         double wb = 0.0;
         const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
-        for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t)
-          wb += bpsi_[bb[t]] * kernel.W((xi - bx_[bb[t]]).norm());
+        for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t) {
+          const BoundarySample& s = bnd_[bb[t]];
+          wb += s.psi * kernel.W((xi - s.x).norm());
+        }
         rho_[i] = m * wf + wb;
+        eos(i);
+      } else if (shepard) {
+        // Shepard filter of the integrated density (Colagrossi & Landrin 2003),
+        // rho_i = sum_j m W_ij / sum_j (m / rho_j) W_ij: stops the drift of the continuity
+        // equation; gathered into scratch_d_, applied after the pass
+        double num = w0, den = w0 / rho_[i];
+        for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; ++t) {
+          const double w = kernel.W((xi - x_[nb[t]]).norm());
+          num += w;
+          den += w / rho_[nb[t]];
+        }
+        scratch_d_[i] = num / den;
+      } else {
+        eos(i);
       }
-      eos(i, rho_[i]);
     }
+    const auto t2 = clock::now();
+    chunk_search_s_[c] = std::chrono::duration<double>(t1 - t0).count();
+    chunk_total_s_[c] = std::chrono::duration<double>(t2 - t0).count();
   });
+  if (shepard) {
+    for_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        rho_[i] = scratch_d_[i];
+        eos(i);
+      }
+    });
+  }
 
-  // accelerations (+ density rate)
+  // pass 2: accelerations (+ density rate); a zero viscosity gives bitwise the result of none
   const double eps_h2 = 0.01 * h_ * h_, tiny = 1e-6 * h_, tiny2 = tiny * tiny;
   const double visc = visc_coef_, kappa = kappa_;
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
+    const auto t0 = clock::now();
     const ChunkLists& L = chunks_[c];
     for (std::size_t i = b; i < e; ++i) {
-      const Vec xi = x_[i];
-      [[maybe_unused]] const Vec vi = v_[i];
-      [[maybe_unused]] const double rhoi = rho_[i];
-      const double Pi = pr_[i];
+      const FluidState& si = state_[i];
+      const Vec xi = si.x;
+      [[maybe_unused]] const Vec vi = si.v;
+      [[maybe_unused]] const double rhoi = si.rho;
+      const double Pi = si.pr;
       Vec acc = Vec::Zero();
       [[maybe_unused]] Vec coh = Vec::Zero();
       [[maybe_unused]] double drho = 0.0;
       const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
       for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; ++t) {
         const std::uint32_t j = nb[t];
-        Vec xij = xi - x_[j];
+        const FluidState& sj = state_[j];
+        Vec xij = xi - sj.x;
         double r2 = xij.squaredNorm();
         if (r2 < tiny2) [[unlikely]] {  // coincident pair: a fixed antisymmetric direction
           xij = (i < j ? tiny : -tiny) * tie_dir_;
           r2 = tiny2;
         }
         const double r = std::sqrt(r2);
-        const double F = kernel.grad_factor(r);
-        double s = -(Pi + pr_[j]);
+        const double F = kernel.grad_factor(r, 1.0 / r);
+        double s = -(Pi + sj.pr);
         if constexpr (kVisc || kCont) {
-          const Vec vij = vi - v_[j];
-          const double vx = vij.dot(xij);
-          if constexpr (kVisc) s += visc * std::min(vx, 0.0) / ((rhoi + rho_[j]) * (r2 + eps_h2));
+          const double vx = (vi - sj.v).dot(xij);
+          if constexpr (kVisc) s += visc * negative_part(vx) / ((rhoi + sj.rho) * (r2 + eps_h2));
           if constexpr (kCont) drho += F * vx;
         }
         acc += (s * F) * xij;
@@ -674,23 +706,34 @@ void Solver<D>::evaluate(const K& kernel) {
       const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
       Vec accb = Vec::Zero();
       [[maybe_unused]] double drhob = 0.0;
+      [[maybe_unused]] const double visc_b = visc / (2.0 * rhoi);
       for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t) {
-        const std::uint32_t k = bb[t];
-        const Vec xik = xi - bx_[k];
-        const double r2 = xik.squaredNorm();
-        const double F = kernel.grad_factor(std::sqrt(r2));
+        const BoundarySample& bk = bnd_[bb[t]];
+        const Vec xik = xi - bk.x;
+        const double r2 = std::max(xik.squaredNorm(), tiny2);
+        const double r = std::sqrt(r2);
+        const double F = kernel.grad_factor(r, 1.0 / r);
         double s = -Pi;  // Akinci 2012 eq. 10: the energy-consistent wall term (no mirror factor)
         if constexpr (kVisc || kCont) {
           const double vx = vi.dot(xik);
-          if constexpr (kVisc) s += visc / (2.0 * rhoi) * std::min(vx, 0.0) / (r2 + eps_h2);
-          if constexpr (kCont) drhob += bpsi_[k] * F * vx;
+          if constexpr (kVisc) s += visc_b * negative_part(vx) / (r2 + eps_h2);
+          if constexpr (kCont) drhob += bk.psi * F * vx;
         }
-        accb += (bpsi_[k] * s * F) * xik;
+        accb += (bk.psi * s * F) * xik;
       }
       a_[i] = g_ + acc + accb;
       if constexpr (kCont) drho_[i] = m * drho + drhob;
     }
+    chunk_total_s_[c] += std::chrono::duration<double>(clock::now() - t0).count();
   });
+  // the search's share of the particle work, applied to this evaluation's wall time
+  double search = 0.0, total = 0.0;
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    search += chunk_search_s_[c];
+    total += chunk_total_s_[c];
+  }
+  const double wall = std::chrono::duration<double>(clock::now() - t_begin).count();
+  if (total > 0.0) neighbor_seconds_ += wall * search / total;
 }
 
 template <int D>
@@ -935,9 +978,10 @@ std::size_t Solver<D>::memory_bytes() const {
     return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
   };
   std::size_t b = vb(x_) + vb(v_) + vb(a_) + vb(rho_) + vb(p_) + vb(pr_) + vb(drho_) + vb(id_) +
-                  vb(bx_) + vb(bpsi_) + vb(sorted_x_) + vb(fbeg_) + vb(fcnt_) + vb(bbeg_) +
-                  vb(bcnt_) + vb(scratch_vec_) + vb(scratch_d_) + vb(scratch_id_) + vb(chunks_) +
-                  grid_.memory_bytes() + bgrid_.memory_bytes();
+                  vb(bx_) + vb(bpsi_) + vb(bnd_) + vb(bnear_) + vb(state_) + vb(fbeg_) + vb(fcnt_) +
+                  vb(bbeg_) + vb(bcnt_) + vb(scratch_vec_) + vb(scratch_d_) + vb(scratch_id_) +
+                  vb(chunks_) + vb(chunk_search_s_) + vb(chunk_total_s_) + grid_.memory_bytes() +
+                  bgrid_.memory_bytes();
   for (const ChunkLists& L : chunks_) b += vb(L.fluid) + vb(L.boundary);
   return b;
 }

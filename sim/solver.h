@@ -67,13 +67,24 @@ class Solver final : public Simulation {
   struct ChunkLists {
     std::vector<std::uint32_t> fluid, boundary;
   };
+  // What the force loop reads of a neighbour, in one place: 64 bytes (one cache line) in 3D.
+  struct alignas(D == 3 ? 64 : 16) FluidState {
+    Vec x;
+    double pr;  // p / rho^2
+    Vec v;
+    double rho;
+  };
+  struct BoundarySample {
+    Vec x;
+    double psi;  // Akinci 2012 eq. 4 volume (times rho0, times the layer's beta)
+  };
 
   template <class F>
   void dispatch(F&& f) const;
   template <class K, bool kVisc, bool kSurf, bool kCont>
   void evaluate(const K& kernel);
-  void search_neighbors();
-  void permute_to_cell_order();
+  void sort_by_cell();
+  void search_chunk(std::size_t c, std::size_t b, std::size_t e);
   void step(double dt);
   void update_extrema();
   std::size_t clamp_particle(Vec& x, Vec& v) const;
@@ -96,12 +107,15 @@ class Solver final : public Simulation {
   // boundary particles (static, in cell order)
   std::vector<Vec> bx_;
   std::vector<double> bpsi_;
+  std::vector<BoundarySample> bnd_;  // bx_, bpsi_ side by side for the pair loops
+  std::vector<std::uint8_t> bnear_;  // cells within the support of a boundary sample
   UniformGrid<D> bgrid_;
 
-  // neighbour search
+  // neighbour search: grid cells of h (half the support), arrays in cell order every step
   UniformGrid<D> grid_;
-  std::vector<Vec> sorted_x_;
+  std::vector<FluidState> state_;
   std::vector<ChunkLists> chunks_;
+  std::vector<double> chunk_search_s_, chunk_total_s_;  // thread seconds per chunk
   std::vector<std::uint32_t> fbeg_, fcnt_, bbeg_, bcnt_;
   std::vector<Vec> scratch_vec_;
   std::vector<double> scratch_d_;

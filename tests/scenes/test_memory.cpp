@@ -192,7 +192,7 @@ void print(const char* what, const Measurement& m) {
 // Thread pool, locale and other one-time allocations happen here, not in a measurement.
 class WarmUp : public ::testing::Environment {
  public:
-  void SetUp() override { measure(block_scene(2, 10, true)); }
+  void SetUp() override { measure(block_scene(2, 100, true)); }
 };
 [[maybe_unused]] ::testing::Environment* const g_warm_up =
     ::testing::AddGlobalTestEnvironment(new WarmUp);

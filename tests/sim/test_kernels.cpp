@@ -91,9 +91,13 @@ void check_gradient_and_support() {
     const double fd = (k.W(r + e) - k.W(r - e)) / (2.0 * e);
     const double analytic = k.grad_factor(r) * r;  // dW/dr
     EXPECT_NEAR(analytic, fd, 1e-6 * std::abs(k.W(0.0)) / h) << "r/h = " << r / h;
+    // the pair loops' branch-free form, given 1/r
+    EXPECT_NEAR(k.grad_factor(r, 1.0 / r), k.grad_factor(r), 1e-12 * std::abs(k.grad_factor(0.0)))
+        << "r/h = " << r / h;
     if (r >= k.support()) {
       EXPECT_EQ(k.W(r), 0.0);
       EXPECT_EQ(k.grad_factor(r), 0.0);
+      EXPECT_EQ(k.grad_factor(r, 1.0 / r), 0.0);
     } else {
       EXPECT_GT(k.W(r), 0.0);
     }

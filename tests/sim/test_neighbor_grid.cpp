@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -72,6 +73,32 @@ void check_against_brute_force(unsigned seed) {
     total += brute_nb.size();
   }
   EXPECT_GT(total, 3 * p.size());  // the test actually sees neighbours
+
+  // the ball query, on grids with cells of the radius, half and a third of it
+  for (double radius : {cell, 2.0 * cell, 3.0 * cell}) {
+    std::size_t candidates = 0, found = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      std::vector<std::uint32_t> grid_nb, brute_nb;
+      grid.for_each_range(p[i], radius, [&](std::uint32_t b, std::uint32_t e) {
+        candidates += e - b;
+        for (std::uint32_t k = b; k < e; ++k)
+          if ((p[i] - p[ord[k]]).squaredNorm() <= radius * radius) grid_nb.push_back(ord[k]);
+      });
+      for (std::size_t j = 0; j < p.size(); ++j)
+        if ((p[i] - p[j]).squaredNorm() <= radius * radius)
+          brute_nb.push_back(static_cast<std::uint32_t>(j));
+      std::sort(grid_nb.begin(), grid_nb.end());
+      ASSERT_EQ(grid_nb, brute_nb) << "point " << i << ", radius " << radius;
+      found += brute_nb.size();
+    }
+    EXPECT_GT(found, 3 * p.size());
+    // the pruned rows visit fewer candidates than the full (2 radius / cell + 1)^D stencil
+    const double stencil = std::pow(2.0 * std::ceil(radius / cell) + 1.0, D) *
+                           static_cast<double>(p.size() * p.size()) / std::pow(10.0, D);
+    if (radius > cell) {
+      EXPECT_LT(static_cast<double>(candidates), 0.8 * stencil);
+    }
+  }
 }
 
 TEST(NeighborGrid, MatchesBruteForce2D) {
