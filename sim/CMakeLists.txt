@@ -6,3 +6,6 @@ endif()
 add_library(sim STATIC ${sim_sources})
 target_include_directories(sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sim PUBLIC Eigen3::Eigen TBB::tbb)
+# sqrt without the errno check (the solver never reads errno): lets the pair loops vectorise;
+# results are unchanged (IEEE sqrt either way)
+target_compile_options(sim PRIVATE -fno-math-errno)

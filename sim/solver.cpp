@@ -18,6 +18,7 @@ namespace wcsph::sim {
 namespace {
 
 constexpr std::size_t kChunk = 256;     // fixed work unit: results never depend on threads
+constexpr std::uint32_t kBlock = 32;    // neighbours per block of the force loop
 constexpr double kFixedDtFactor = 2.5;  // fixed_dt above this many limits is refused
 constexpr double kClampOffset = 0.25;   // put-back distance inside walls [dx]
 constexpr char kMagic[8] = {'W', 'C', 'S', 'P', 'H', 'S', '0', '1'};
@@ -472,6 +473,9 @@ Solver<D>::Solver(const Config& config)
     this->template evaluate<std::decay_t<decltype(kernel)>, decltype(V)::value, decltype(S)::value,
                             decltype(C)::value>(kernel);
   });
+  // continuity: the density rate of the state at rest (the diffusion alone)
+  if (cfg_.density == DensityMethod::kContinuity)
+    dispatch([&](const auto& kernel, auto, auto, auto) { continuity_rate(kernel); });
   update_extrema();
   check_finite();
 
@@ -589,10 +593,10 @@ void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e) {
 }
 
 // One step's particle work in two passes over the neighbours, chunk by chunk:
-//   1. sort by cell; per chunk the neighbour lists, then the density (summation; the Shepard
-//      filter of the continuity density when due), the equation of state and the FluidState the
-//      force loop reads;
+//   1. sort by cell; per chunk the neighbour lists, then the density (summation), the equation
+//      of state and the FluidState the force loop reads;
 //   2. every active term in one fused loop.
+// (The continuity density's rate is a pass of its own, continuity_rate, between kick and drift.)
 template <int D>
 template <class K, bool kVisc, bool kSurf, bool kCont>
 void Solver<D>::evaluate(const K& kernel) {
@@ -614,7 +618,6 @@ void Solver<D>::evaluate(const K& kernel) {
     pr_[i] = p / (rho * rho);
     state_[i] = {x_[i], pr_[i], v_[i], rho};
   };
-  const bool shepard = kCont && shepard_due_;
 
   // pass 1: lists, density, equation of state
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
@@ -637,17 +640,6 @@ void Solver<D>::evaluate(const K& kernel) {
         }
         rho_[i] = m * wf + wb;
         eos(i);
-      } else if (shepard) {
-        // Shepard filter of the integrated density (Colagrossi & Landrin 2003),
-        // rho_i = sum_j m W_ij / sum_j (m / rho_j) W_ij: stops the drift of the continuity
-        // equation; gathered into scratch_d_, applied after the pass
-        double num = w0, den = w0 / rho_[i];
-        for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; ++t) {
-          const double w = kernel.W((xi - x_[nb[t]]).norm());
-          num += w;
-          den += w / rho_[nb[t]];
-        }
-        scratch_d_[i] = num / den;
       } else {
         eos(i);
       }
@@ -656,14 +648,6 @@ void Solver<D>::evaluate(const K& kernel) {
     chunk_search_s_[c] = std::chrono::duration<double>(t1 - t0).count();
     chunk_total_s_[c] = std::chrono::duration<double>(t2 - t0).count();
   });
-  if (shepard) {
-    for_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) {
-        rho_[i] = scratch_d_[i];
-        eos(i);
-      }
-    });
-  }
 
   // pass 2: accelerations (+ density rate); a zero viscosity gives bitwise the result of none
   const double eps_h2 = 0.01 * h_ * h_, tiny = 1e-6 * h_, tiny2 = tiny * tiny;
@@ -679,33 +663,48 @@ void Solver<D>::evaluate(const K& kernel) {
       const double Pi = si.pr;
       Vec acc = Vec::Zero();
       [[maybe_unused]] Vec coh = Vec::Zero();
-      [[maybe_unused]] double drho = 0.0;
       const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
-      for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; ++t) {
-        const std::uint32_t j = nb[t];
-        const FluidState& sj = state_[j];
-        Vec xij = xi - sj.x;
-        double r2 = xij.squaredNorm();
-        if (r2 < tiny2) [[unlikely]] {  // coincident pair: a fixed antisymmetric direction
-          xij = (i < j ? tiny : -tiny) * tie_dir_;
-          r2 = tiny2;
+      // blocks of kBlock neighbours: gather into structure-of-arrays (coincident pairs get a
+      // fixed antisymmetric direction), the pair scalars in a loop without gathers or sums that
+      // the compiler vectorises, then the sums in list order (bitwise the plain loop's result)
+      for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
+        const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
+        alignas(64) double dx[D][kBlock], r2[kBlock], prj[kBlock], coef[kBlock];
+        [[maybe_unused]] alignas(64) double vx[kBlock], rhoj[kBlock], w[kBlock];
+        for (std::uint32_t t = 0; t < nt; ++t) {
+          const std::uint32_t j = nb[tb + t];
+          const FluidState& sj = state_[j];
+          Vec xij = xi - sj.x;
+          double q2 = xij.squaredNorm();
+          if (q2 < tiny2) [[unlikely]] {
+            xij = (i < j ? tiny : -tiny) * tie_dir_;
+            q2 = tiny2;
+          }
+          for (int d = 0; d < D; ++d) dx[d][t] = xij[d];
+          r2[t] = q2;
+          prj[t] = sj.pr;
+          if constexpr (kVisc) vx[t] = (vi - sj.v).dot(xij);
+          if constexpr (kVisc) rhoj[t] = sj.rho;
         }
-        const double r = std::sqrt(r2);
-        const double F = kernel.grad_factor(r, 1.0 / r);
-        double s = -(Pi + sj.pr);
-        if constexpr (kVisc || kCont) {
-          const double vx = (vi - sj.v).dot(xij);
-          if constexpr (kVisc) s += visc * negative_part(vx) / ((rhoi + sj.rho) * (r2 + eps_h2));
-          if constexpr (kCont) drho += F * vx;
+        for (std::uint32_t t = 0; t < nt; ++t) {
+          const double r = std::sqrt(r2[t]);
+          const double F = kernel.grad_factor(r, 1.0 / r);
+          double s = -(Pi + prj[t]);
+          if constexpr (kVisc)
+            s += visc * negative_part(vx[t]) / ((rhoi + rhoj[t]) * (r2[t] + eps_h2));
+          coef[t] = s * F;
+          if constexpr (kSurf) w[t] = kernel.W(r);
         }
-        acc += (s * F) * xij;
-        if constexpr (kSurf) coh -= kernel.W(r) * xij;
+        for (std::uint32_t t = 0; t < nt; ++t) {
+          for (int d = 0; d < D; ++d) acc[d] += coef[t] * dx[d][t];
+          if constexpr (kSurf)
+            for (int d = 0; d < D; ++d) coh[d] -= w[t] * dx[d][t];
+        }
       }
       acc *= m;
       if constexpr (kSurf) acc += kappa * coh;
       const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
       Vec accb = Vec::Zero();
-      [[maybe_unused]] double drhob = 0.0;
       [[maybe_unused]] const double visc_b = visc / (2.0 * rhoi);
       for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t) {
         const BoundarySample& bk = bnd_[bb[t]];
@@ -714,15 +713,10 @@ void Solver<D>::evaluate(const K& kernel) {
         const double r = std::sqrt(r2);
         const double F = kernel.grad_factor(r, 1.0 / r);
         double s = -Pi;  // Akinci 2012 eq. 10: the energy-consistent wall term (no mirror factor)
-        if constexpr (kVisc || kCont) {
-          const double vx = vi.dot(xik);
-          if constexpr (kVisc) s += visc_b * negative_part(vx) / (r2 + eps_h2);
-          if constexpr (kCont) drhob += bk.psi * F * vx;
-        }
+        if constexpr (kVisc) s += visc_b * negative_part(vi.dot(xik)) / (r2 + eps_h2);
         accb += (bk.psi * s * F) * xik;
       }
       a_[i] = g_ + acc + accb;
-      if constexpr (kCont) drho_[i] = m * drho + drhob;
     }
     chunk_total_s_[c] += std::chrono::duration<double>(clock::now() - t0).count();
   });
@@ -734,6 +728,55 @@ void Solver<D>::evaluate(const K& kernel) {
   }
   const double wall = std::chrono::duration<double>(clock::now() - t_begin).count();
   if (total > 0.0) neighbor_seconds_ += wall * search / total;
+}
+
+// Continuity density rate (Monaghan 1992 eq. 3.3 with the Akinci 2012 wall term) plus the
+// delta-SPH density diffusion (Molteni & Colagrossi 2009, Comput. Phys. Commun. 180) with the
+// hydrostatic part of the density difference taken out (Fourtakas et al. 2019, Comput. Fluids 190,
+// the DualSPHysics DDT; here with the linearised Tait rho^H_a - rho^H_b = rho0 g . x_ab / c^2):
+//   d rho_a/dt = sum_b m_b v_ab . grad W_ab + sum_k psi_k v_a . grad W_ak
+//              + delta h c sum_b V_b psi_ab . grad W_ab,
+//   psi_ab = 2 (rho_a - rho_b - rho0 g . x_ab / c^2) x_ab / (|x_ab|^2 + 0.01 h^2), V_b = m_b/rho_b.
+// Wall samples carry no density: no diffusion across the wall (a zero-flux wall), so the diffusion
+// stays antisymmetric, sum_a V_a (d rho_a/dt)_diff = 0. Called between kick and drift at the
+// positions and neighbour lists of the last evaluation: rho advances with the very velocities that
+// move x (the rate of the previous evaluation lags the drift velocity by one step, which amplifies
+// the acoustic mode at CFL 0.4 and blew the a/dx 40 dam break up within 0.05 s).
+template <int D>
+template <class K>
+void Solver<D>::continuity_rate(const K& kernel) {
+  const std::size_t n = x_.size();
+  const double m = mass_, eps_h2 = 0.01 * h_ * h_, tiny2 = 1e-12 * h_ * h_;
+  const double diff = 2.0 * kDelta * h_ * c_ * m, hyd = rho0_ / (c_ * c_);
+  const Vec gh = hyd * g_;
+  for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
+    const ChunkLists& L = chunks_[c];
+    for (std::size_t i = b; i < e; ++i) {
+      const Vec xi = x_[i], vi = v_[i];
+      const double rhoi = rho_[i];
+      double conv = 0.0, dif = 0.0;
+      const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
+      for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; ++t) {
+        const std::uint32_t j = nb[t];
+        const Vec xij = xi - x_[j];
+        const double r2 = std::max(xij.squaredNorm(), tiny2);
+        const double r = std::sqrt(r2);
+        const double F = kernel.grad_factor(r, 1.0 / r);  // grad W_ij = F x_ij
+        conv += F * (vi - v_[j]).dot(xij);
+        dif += F * r2 / (r2 + eps_h2) * (rhoi - rho_[j] - gh.dot(xij)) / rho_[j];
+      }
+      double convb = 0.0;
+      const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
+      for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t) {
+        const BoundarySample& bk = bnd_[bb[t]];
+        const Vec xik = xi - bk.x;
+        const double r2 = std::max(xik.squaredNorm(), tiny2);
+        const double r = std::sqrt(r2);
+        convb += bk.psi * kernel.grad_factor(r, 1.0 / r) * vi.dot(xik);
+      }
+      drho_[i] = m * conv + convb + diff * dif;
+    }
+  });
 }
 
 template <int D>
@@ -781,11 +824,17 @@ void Solver<D>::step(double dt) {
   const bool cont = cfg_.density == DensityMethod::kContinuity;
   const double kick = leapfrog ? 0.5 * dt : dt;
   std::vector<std::size_t> moved((n + kChunk - 1) / kChunk, 0);
+  if (cont) {  // kick, then the density rate with the drift velocities
+    for_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) v_[i] += kick * a_[i];
+    });
+    dispatch([&](const auto& kernel, auto, auto, auto) { continuity_rate(kernel); });
+  }
   // kick, drift, put back
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     std::size_t cnt = 0;
     for (std::size_t i = b; i < e; ++i) {
-      v_[i] += kick * a_[i];
+      if (!cont) v_[i] += kick * a_[i];
       x_[i] += dt * v_[i];
       if (cont) rho_[i] += dt * drho_[i];
       cnt += clamp_particle(x_[i], v_[i]);
@@ -795,7 +844,6 @@ void Solver<D>::step(double dt) {
   clamped_in_step_ = 0;
   for (std::size_t c : moved) clamped_in_step_ += c;
   // forces at the new positions
-  shepard_due_ = cont && (step_ + 1) % kShepardInterval == 0;
   dispatch([&](const auto& kernel, auto V, auto S, auto C) {
     this->template evaluate<std::decay_t<decltype(kernel)>, decltype(V)::value, decltype(S)::value,
                             decltype(C)::value>(kernel);
@@ -825,11 +873,11 @@ void Solver<D>::check_finite() const {
   std::vector<std::size_t> first((n + kChunk - 1) / kChunk, n);
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      // Non-finite, or compressed beyond kDensityLimit rho0 (the weakly compressible model has
+      // Non-finite, compressed beyond kDensityLimit rho0 (the weakly compressible model has
       // broken down long before; coincident particles start at 2 rho0 and must be allowed to
-      // separate).
+      // separate), or a continuity density that is not positive.
       if (!(x_[i].allFinite() && v_[i].allFinite() && a_[i].allFinite() && std::isfinite(rho_[i]) &&
-            std::isfinite(p_[i]) && rho_[i] < kDensityLimit * rho0_)) {
+            std::isfinite(p_[i]) && rho_[i] < kDensityLimit * rho0_ && rho_[i] > 0.0)) {
         first[c] = i;
         return;
       }
@@ -838,9 +886,12 @@ void Solver<D>::check_finite() const {
   for (std::size_t i : first) {
     if (i == n) continue;
     std::ostringstream m;
-    m << (std::isfinite(rho_[i]) && rho_[i] >= kDensityLimit * rho0_
+    const bool finite_rho = std::isfinite(rho_[i]);
+    m << (finite_rho && rho_[i] >= kDensityLimit * rho0_
               ? "simulation became unstable (density above " +
                     std::to_string(static_cast<int>(kDensityLimit)) + " rho0) at step "
+          : finite_rho && !(rho_[i] > 0.0)
+              ? std::string("simulation became unstable (density not positive) at step ")
               : std::string("simulation became non-finite at step "))
       << step_ << ", t = " << time_ << " s: particle " << id_[i] << " (x = " << x_[i].transpose()
       << ", v = " << v_[i].transpose() << ", density = " << rho_[i] << ")";
@@ -1078,6 +1129,14 @@ void Solver<D>::load_state(std::istream& in) {
   id_.swap(id);
   time_ = t;
   step_ = s;
+  if (!drho_.empty()) {
+    // continuity: the next step's rate needs the neighbour lists of these positions; the saved
+    // arrays are in the cell order of these positions (sorted by the last evaluation), so the
+    // sort keeps the order and the lists are those of the uninterrupted run
+    sort_by_cell();
+    for_chunks(x_.size(),
+               [&](std::size_t c, std::size_t b, std::size_t e) { search_chunk(c, b, e); });
+  }
   update_extrema();
   check_finite();
 }

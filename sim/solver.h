@@ -9,7 +9,10 @@
 //     the density sum, so the step is conservative and damping settles any state (a mirrored
 //     factor 2, or an extrapolated wall pressure (Adami 2012), is not, and pumps energy into a
 //     tank at rest); friction as eq. 11-13.
-//   Continuity density: Monaghan 1992 eq. 3.3 d rho_a/dt = sum_b m_b v_ab . grad W_ab.
+//   Continuity density: Monaghan 1992 eq. 3.3 d rho_a/dt = sum_b m_b v_ab . grad W_ab, with the
+//     delta-SPH density diffusion (Molteni & Colagrossi 2009, CPC 180, eq. 9; delta = 0.1) less its
+//     hydrostatic part (Fourtakas et al. 2019, Comput. Fluids 190, eq. 18); no diffusion across
+//     walls. The rate is taken with the drift velocities, so rho advances like x (continuity_rate).
 //   Leapfrog (kick-drift-kick), symplectic Euler (kick, drift).
 // The interaction loops are templates over the kernel and the set of active terms, so a term
 // that is off costs no pass, no branch and no memory.
@@ -60,6 +63,9 @@ class Solver final : public Simulation {
   const std::vector<Vec>& positions() const { return x_; }
   const std::vector<Vec>& velocities() const { return v_; }
   const std::vector<std::uint32_t>& ids() const { return id_; }
+  const std::vector<double>& densities() const { return rho_; }
+  // Continuity only: d rho/dt of the last step (after construction: of the state at rest).
+  const std::vector<double>& density_rates() const { return drho_; }
   // Mean number of fluid + boundary neighbours per fluid particle at the last search.
   double mean_neighbors() const;
 
@@ -83,6 +89,8 @@ class Solver final : public Simulation {
   void dispatch(F&& f) const;
   template <class K, bool kVisc, bool kSurf, bool kCont>
   void evaluate(const K& kernel);
+  template <class K>
+  void continuity_rate(const K& kernel);
   void sort_by_cell();
   void search_chunk(std::size_t c, std::size_t b, std::size_t e);
   void step(double dt);
@@ -125,8 +133,7 @@ class Solver final : public Simulation {
   long step_ = 0;
   double vmax_ = 0.0, amax_ = 0.0;
   std::size_t clamped_in_step_ = 0;
-  bool shepard_due_ = false;  // continuity: filter the density in this step's evaluation
-  static constexpr long kShepardInterval = 20;
+  static constexpr double kDelta = 0.1;          // delta-SPH diffusion coefficient (Molteni 2009)
   static constexpr double kDensityLimit = 10.0;  // a density above this x rho0 stops the run
   double neighbor_seconds_ = 0.0;
 };

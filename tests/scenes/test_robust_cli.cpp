@@ -201,17 +201,20 @@ TEST(RobustCli, InterruptedRunResumesToTheSameBytes) {
   EXPECT_EQ(frames_differ, 0) << frames_differ << " of 31 frames differ";
 }
 
-// The guard on every step. The continuity density (no diffusion term) blows up on the 2D
-// Martin & Moyce column at a/dx = 40 at t = 0.049 s, a known gap of the solver: the run must stop
-// with exit 1 naming the step, the time and the particle, and every frame and checkpoint written
-// before stays complete and finite.
+// The guard on every step. The 2D Martin & Moyce column (a/dx = 40) with a speed of sound of
+// 0.05 m/s instead of 10.6 m/s: the flow reaches 0.8 m/s, Mach 15 where the weakly compressible
+// model assumes Mach 0.1, and the continuity density of a particle falls through zero at
+// t = 0.055 s (step 59; summation density keeps the same column below 3.4 rho0 and runs on). The
+// run must stop with exit 1 naming the step, the time and the particle, and every frame and
+// checkpoint written before stays complete and finite.
 TEST(RobustCli, GuardStopsAnUnstableRunAndKeepsTheLastGoodFrame) {
   const fs::path dir = fresh_dir("robust_guard");
   const fs::path out = dir / "out";
   const CommandResult r = run_wcsph(
       {"run", (fs::path(WCSPH_SOURCE_DIR) / "scenes" / "dam_break_2d.json").string(), "--out",
        out.string(), "--threads", "2", "--quiet", "--set", "solver.density=continuity", "--set",
-       "render.renderer=none", "--set", "output.checkpoint_every=1", "--set", "time.end=0.1"});
+       "solver.speed_of_sound=0.05", "--set", "render.renderer=none", "--set",
+       "output.checkpoint_every=1", "--set", "time.end=0.1"});
   ASSERT_EQ(r.exit_code, 1) << r.output;
   for (const char* word : {"at step", ", t = ", "particle"})
     EXPECT_NE(r.output.find(word), std::string::npos)
