@@ -629,9 +629,15 @@ void Solver<D>::evaluate(const K& kernel) {
       const Vec xi = x_[i];
       const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
       if constexpr (!kCont) {
+        // blocks: squared distances gathered, kernel values in a vectorised loop, summed in order
         double wf = w0;
-        for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; ++t)
-          wf += kernel.W((xi - x_[nb[t]]).norm());
+        for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
+          const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
+          alignas(64) double r2[kBlock];
+          for (std::uint32_t t = 0; t < nt; ++t) r2[t] = (xi - x_[nb[tb + t]]).squaredNorm();
+          for (std::uint32_t t = 0; t < nt; ++t) r2[t] = kernel.W(std::sqrt(r2[t]));
+          for (std::uint32_t t = 0; t < nt; ++t) wf += r2[t];
+        }
         double wb = 0.0;
         const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
         for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t) {
