@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -156,7 +157,9 @@ void generate_fluid(const Config& c, F&& emit) {
 }
 
 // Samples of a box surface at spacing ~dx, each lattice point once. With open_top the face at
-// max y is left out (the tank).
+// max y is left out (the tank). emit(p, side): side[d] = -1 / +1 if p lies on the min / max face
+// of axis d, else 0 (an edge or corner sample lies on several faces).
+using Side = std::array<int, 3>;
 template <int D, class F>
 void sample_box(const Box& b, double dx, bool open_top, F&& emit) {
   std::array<long, 3> n{0, 0, 0};
@@ -168,9 +171,13 @@ void sample_box(const Box& b, double dx, bool open_top, F&& emit) {
   auto at = [&](long i, long j, long k) {
     VecD<D> p;
     const long idx[3] = {i, j, k};
-    for (int d = 0; d < D; ++d)
+    Side side{0, 0, 0};
+    for (int d = 0; d < D; ++d) {
       p[d] = idx[d] == n[d] ? b.max[d] : b.min[d] + static_cast<double>(idx[d]) * s[d];
-    emit(p);
+      side[d] = idx[d] == 0 ? -1 : (idx[d] == n[d] ? 1 : 0);
+    }
+    if (open_top && side[1] == 1) side[1] = 0;  // the open top is no face
+    emit(p, side);
   };
   const long top_j = open_top ? n[1] : n[1] - 1;  // last j of the side walls
   if constexpr (D == 2) {
@@ -202,7 +209,11 @@ void sample_box(const Box& b, double dx, bool open_top, F&& emit) {
 
 // Boundary samples: the tank (floor + side walls, open top) and every obstacle surface, clipped
 // to the tank grown by the kernel support. The layer sits `offset` behind each wall face (see
-// boundary_offset), so the tank samples lie outside the tank and obstacle samples inside the box.
+// wall_layer), so the tank samples lie outside the tank and obstacle samples inside the box.
+// A convex edge or corner of an obstacle would be rounded off by the offset layer (its edge
+// samples lie offset sqrt(2) behind the sharp edge, and fast flow around it cuts into the box):
+// each edge / corner sample gets a twin on the diagonal, `offset` behind the sharp edge / corner,
+// so the box's standoff is as thick there as on a face. emit(p, side) as sample_box.
 template <int D, class F>
 void generate_boundary(const Config& c, double support, double offset, F&& emit) {
   const VecD<D> lo = to_vec<D>(c.tank.min).array() - support;
@@ -213,14 +224,33 @@ void generate_boundary(const Config& c, double support, double offset, F&& emit)
     if (d != 1) tank.max[d] += offset;
   }
   sample_box<D>(tank, c.spacing, true, emit);
-  for (Box o : c.obstacles) {
+  const VecD<D> tlo = to_vec<D>(c.tank.min), thi = to_vec<D>(c.tank.max);
+  for (const Box& orig : c.obstacles) {
+    Box o = orig;
     for (int d = 0; d < D; ++d) {
       const double mid = 0.5 * (o.min[d] + o.max[d]);
       o.min[d] = std::min(o.min[d] + offset, mid);
       o.max[d] = std::max(o.max[d] - offset, mid);
     }
-    sample_box<D>(o, c.spacing, false, [&](const VecD<D>& p) {
-      if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) emit(p);
+    auto keep = [&](const VecD<D>& p) {
+      return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+    };
+    sample_box<D>(o, c.spacing, false, [&](const VecD<D>& p, const Side& side) {
+      if (!keep(p)) return;
+      emit(p, side);
+      int faces = 0;
+      for (int d = 0; d < D; ++d) faces += side[d] != 0;
+      if (faces < 2) return;
+      // twin on the diagonal; none where the sharp edge lies on or outside a tank wall
+      const double in = offset / std::sqrt(static_cast<double>(faces));
+      VecD<D> q = p;
+      for (int d = 0; d < D; ++d) {
+        if (side[d] == 0) continue;
+        const double edge = side[d] < 0 ? orig.min[d] : orig.max[d];
+        if (!(edge > tlo[d] && edge < thi[d])) return;
+        q[d] = edge - side[d] * in;
+      }
+      if (keep(q)) emit(q, side);
     });
   }
 }
@@ -332,7 +362,8 @@ ParticleEstimate estimate_d(const Config& c) {
   ParticleEstimate e;
   generate_fluid<D>(c, [&](const VecD<D>&, const Box&) { ++e.fluid; });
   const double support = 2.0 * c.smoothing_ratio * c.spacing;
-  generate_boundary<D>(c, support, wall_layer<D>(c).offset, [&](const VecD<D>&) { ++e.boundary; });
+  generate_boundary<D>(c, support, wall_layer<D>(c).offset,
+                       [&](const VecD<D>&, const Side&) { ++e.boundary; });
   double cells = 1.0;
   for (int d = 0; d < D; ++d)
     cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / support);
@@ -428,7 +459,8 @@ Solver<D>::Solver(const Config& config)
   std::vector<Vec> raw;
   raw.reserve(est.boundary);
   const WallLayer layer = wall_layer<D>(cfg_);
-  generate_boundary<D>(cfg_, support, layer.offset, [&](const Vec& p) { raw.push_back(p); });
+  generate_boundary<D>(cfg_, support, layer.offset,
+                       [&](const Vec& p, const Side&) { raw.push_back(p); });
   bgrid_.build(raw.data(), raw.size());
   bx_.resize(raw.size());
   for (std::size_t k = 0; k < raw.size(); ++k) bx_[k] = raw[bgrid_.order()[k]];

@@ -187,9 +187,10 @@ TEST(HardCases, TallColumnSlamsIntoTheWall) {
   slam_tall_column();
 }
 
-// Known gap: at this resolution the Akinci layer lets fast particles cross the obstacle (and,
-// once, a wall); the solver puts them back and counts them, but none should need it.
-TEST(HardCases, DISABLED_TallColumnNeedsNoPutBack) {
+// The walls hold by themselves: no particle needs putting back. (With the offset layer alone the
+// obstacle's convex top corners were rounded off and 32 particles grazed into the box there; the
+// diagonal twins of its edge samples close that, see generate_boundary.)
+TEST(HardCases, TallColumnNeedsNoPutBack) {
   EXPECT_EQ(slam_tall_column(), 0u);
 }
 
