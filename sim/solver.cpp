@@ -265,16 +265,8 @@ void generate_boundary(const Config& c, double support, double offset, F&& emit)
 // only the density matched the wall row must compress ~50 % more than hydrostatic to hold the
 // column. Cubic spline, h = 1.2 dx: the layer sits ~1.1 dx behind the face, beta ~ 3.5 (2D), 4
 // (3D).
-// Hydrostatic part (Adami et al. 2012 eq. 27 in spirit: the wall pressure seen by a fluid
-// particle is its own plus the hydrostatic head, p_k = p_a + rho_a g . (x_k - x_a)): the missing
-// fluid behind the wall would add -sum_b m (p_b - p_a) / rho_a^2 grad W_ab = sum_b m (g . x_ab) /
-// rho_a grad W_ab to the wall row, which the p_a-only wall term lacks (the wall row then
-// compresses ~3 rho0 g dx more than hydrostatic to hold the column). The layer supplies it as
-// sum_k psi_k (g~_k . x_ak) / rho_a grad W_ak with g~ = gamma_n g_n + gamma_t g_t (g's parts
-// normal and tangential to the wall), the gammas matching the missing half-lattice's second
-// moments sum_b V (x_ab . e)^2 grad_factor for e = n and e = t.
 struct WallLayer {
-  double offset = 0.0, beta = 1.0, gamma_n = 1.0, gamma_t = 1.0;
+  double offset = 0.0, beta = 1.0;
 };
 
 template <int D, class K>
@@ -288,10 +280,7 @@ WallLayer wall_layer(const K& kernel, double dx) {
     return kernel.grad_factor(std::sqrt(a * a + b * b + c * c) * dx) * b * dx * dx;
   };
   const int kn = D == 3 ? n : 0;
-  auto Fq = [&](double a, double b, double c) {  // grad_factor * dx^2
-    return kernel.grad_factor(std::sqrt(a * a + b * b + c * c) * dx) * dx * dx;
-  };
-  double full = 0.0, half = 0.0, gf = 0.0, plane0 = 0.0, mn = 0.0, mt = 0.0;
+  double full = 0.0, half = 0.0, gf = 0.0, plane0 = 0.0;
   for (int i = -n; i <= n; ++i)
     for (int k = -kn; k <= kn; ++k) {
       plane0 += W(i, 0, k);
@@ -300,9 +289,6 @@ WallLayer wall_layer(const K& kernel, double dx) {
         if (j >= 0) {
           half += W(i, j, k) * vol;
           gf += Gn(i, -j, k) * vol;
-        } else {
-          mn += Fq(i, j, k) * j * j * vol;  // missing rows: second moments
-          mt += Fq(i, j, k) * i * i * vol;
         }
       }
     }
@@ -323,16 +309,7 @@ WallLayer wall_layer(const K& kernel, double dx) {
     (wall(mid, false) / wall(mid, true) > target ? lo : hi) = mid;
   }
   const double z = 0.5 * (lo + hi);
-  const double beta = missing / wall(z, false);
-  double ln = 0.0, lt = 0.0;  // the layer's second moments
-  for (int i = -n - 1; i <= n; ++i)
-    for (int k = (D == 3 ? -kn - 1 : 0); k <= kn; ++k) {
-      ln += Fq(i + 0.5, z, k + zoff) * z * z;
-      lt += Fq(i + 0.5, z, k + zoff) * (i + 0.5) * (i + 0.5);
-    }
-  ln *= beta / plane0;
-  lt *= beta / plane0;
-  return {(z - 0.5) * dx, beta, ln < 0.0 ? mn / ln : 1.0, lt < 0.0 ? mt / lt : 1.0};
+  return {(z - 0.5) * dx, missing / wall(z, false)};
 }
 
 template <int D>
@@ -391,7 +368,7 @@ ParticleEstimate estimate_d(const Config& c) {
   for (int d = 0; d < D; ++d)
     cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / support);
   e.bytes = e.fluid * fluid_bytes<D>(c) +
-            e.boundary * (2 * sizeof(VecD<D>) + sizeof(double) + 2 * sizeof(std::uint32_t)) +
+            e.boundary * (sizeof(VecD<D>) + sizeof(double) + 2 * sizeof(std::uint32_t)) +
             static_cast<std::size_t>(cells) * 4 * sizeof(std::uint32_t);
   return e;
 }
@@ -479,30 +456,14 @@ Solver<D>::Solver(const Config& config)
   bcnt_.resize(n);
 
   // boundary samples in cell order, Akinci 2012 eq. 4 volumes
-  std::vector<Vec> raw, raw_g;
+  std::vector<Vec> raw;
   raw.reserve(est.boundary);
-  raw_g.reserve(est.boundary);
   const WallLayer layer = wall_layer<D>(cfg_);
-  generate_boundary<D>(cfg_, support, layer.offset, [&](const Vec& p, const Side& side) {
-    raw.push_back(p);
-    // g~ of the hydrostatic wall term, averaged over the faces the sample lies on
-    Vec gt = Vec::Zero();
-    int faces = 0;
-    for (int d = 0; d < D; ++d) {
-      if (side[d] == 0) continue;
-      const Vec gn = g_[d] * Vec::Unit(d);
-      gt += layer.gamma_n * gn + layer.gamma_t * (g_ - gn);
-      ++faces;
-    }
-    raw_g.push_back(faces ? Vec(gt / faces) : Vec(layer.gamma_t * g_));
-  });
+  generate_boundary<D>(cfg_, support, layer.offset,
+                       [&](const Vec& p, const Side&) { raw.push_back(p); });
   bgrid_.build(raw.data(), raw.size());
   bx_.resize(raw.size());
-  bg_.resize(raw.size());
-  for (std::size_t k = 0; k < raw.size(); ++k) {
-    bx_[k] = raw[bgrid_.order()[k]];
-    bg_[k] = raw_g[bgrid_.order()[k]];
-  }
+  for (std::size_t k = 0; k < raw.size(); ++k) bx_[k] = raw[bgrid_.order()[k]];
   bgrid_.set_order_identity();
   bpsi_.assign(bx_.size(), 0.0);
   dispatch([&](const auto& kernel, auto, auto, auto) {
@@ -715,7 +676,7 @@ void Solver<D>::evaluate(const K& kernel) {
       const Vec xi = x_[i];
       [[maybe_unused]] const Vec vi = v_[i];
       [[maybe_unused]] const double rhoi = rho_[i];
-      const double Pi = pr_[i], inv_rhoi = 1.0 / rho_[i];
+      const double Pi = pr_[i];
       Vec acc = Vec::Zero();
       [[maybe_unused]] Vec coh = Vec::Zero();
       [[maybe_unused]] double drho = 0.0;
@@ -750,9 +711,7 @@ void Solver<D>::evaluate(const K& kernel) {
         const Vec xik = xi - bx_[k];
         const double r2 = xik.squaredNorm();
         const double F = kernel.grad_factor(std::sqrt(r2));
-        // Akinci 2012 eq. 10: the energy-consistent wall term (no mirror factor), plus the
-        // hydrostatic head of the wall pressure (see WallLayer)
-        double s = -Pi + bg_[k].dot(xik) * inv_rhoi;
+        double s = -Pi;  // Akinci 2012 eq. 10: the energy-consistent wall term (no mirror factor)
         if constexpr (kVisc || kCont) {
           const double vx = vi.dot(xik);
           if constexpr (kVisc) s += visc / (2.0 * rhoi) * std::min(vx, 0.0) / (r2 + eps_h2);
@@ -1008,9 +967,9 @@ std::size_t Solver<D>::memory_bytes() const {
     return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
   };
   std::size_t b = vb(x_) + vb(v_) + vb(a_) + vb(rho_) + vb(p_) + vb(pr_) + vb(drho_) + vb(id_) +
-                  vb(bx_) + vb(bg_) + vb(bpsi_) + vb(sorted_x_) + vb(fbeg_) + vb(fcnt_) +
-                  vb(bbeg_) + vb(bcnt_) + vb(scratch_vec_) + vb(scratch_d_) + vb(scratch_id_) +
-                  vb(chunks_) + grid_.memory_bytes() + bgrid_.memory_bytes();
+                  vb(bx_) + vb(bpsi_) + vb(sorted_x_) + vb(fbeg_) + vb(fcnt_) + vb(bbeg_) +
+                  vb(bcnt_) + vb(scratch_vec_) + vb(scratch_d_) + vb(scratch_id_) + vb(chunks_) +
+                  grid_.memory_bytes() + bgrid_.memory_bytes();
   for (const ChunkLists& L : chunks_) b += vb(L.fluid) + vb(L.boundary);
   return b;
 }

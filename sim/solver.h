@@ -95,7 +95,6 @@ class Solver final : public Simulation {
 
   // boundary particles (static, in cell order)
   std::vector<Vec> bx_;
-  std::vector<Vec> bg_;  // g~ of the hydrostatic wall term (solver.cpp, WallLayer)
   std::vector<double> bpsi_;
   UniformGrid<D> bgrid_;
 
