@@ -213,7 +213,9 @@ void sample_box(const Box& b, double dx, bool open_top, F&& emit) {
 // A convex edge or corner of an obstacle would be rounded off by the offset layer (its edge
 // samples lie offset sqrt(2) behind the sharp edge, and fast flow around it cuts into the box):
 // each edge / corner sample gets a twin on the diagonal, `offset` behind the sharp edge / corner,
-// so the box's standoff is as thick there as on a face. emit(p, side) as sample_box.
+// so the box's standoff is as thick there as on a face. A face of the box on a tank wall (a box
+// standing on the floor) is not sampled and the box's other faces run down to the wall's layer.
+// emit(p, side) as sample_box.
 template <int D, class F>
 void generate_boundary(const Config& c, double support, double offset, F&& emit) {
   const VecD<D> lo = to_vec<D>(c.tank.min).array() - support;
@@ -227,16 +229,22 @@ void generate_boundary(const Config& c, double support, double offset, F&& emit)
   const VecD<D> tlo = to_vec<D>(c.tank.min), thi = to_vec<D>(c.tank.max);
   for (const Box& orig : c.obstacles) {
     Box o = orig;
+    Side open{0, 0, 0};  // faces on (or beyond) a tank wall: else fluid creeps under the face
+                         // layer, which would end `offset` above the floor
     for (int d = 0; d < D; ++d) {
       const double mid = 0.5 * (o.min[d] + o.max[d]);
       o.min[d] = std::min(o.min[d] + offset, mid);
       o.max[d] = std::max(o.max[d] - offset, mid);
+      if (orig.min[d] <= tlo[d]) o.min[d] = tlo[d] - offset, open[d] = -1;
+      if (d != 1 && orig.max[d] >= thi[d]) o.max[d] = thi[d] + offset, open[d] = 1;
     }
     auto keep = [&](const VecD<D>& p) {
       return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
     };
     sample_box<D>(o, c.spacing, false, [&](const VecD<D>& p, const Side& side) {
       if (!keep(p)) return;
+      for (int d = 0; d < D; ++d)
+        if (open[d] != 0 && side[d] == open[d]) return;
       emit(p, side);
       int faces = 0;
       for (int d = 0; d < D; ++d) faces += side[d] != 0;

@@ -194,6 +194,38 @@ TEST(HardCases, TallColumnNeedsNoPutBack) {
   EXPECT_EQ(slam_tall_column(), 0u);
 }
 
+// A 3D dam break into a box standing on the floor (dx = 0.025 m, up to ~1.7 m/s): the walls hold
+// by themselves, no particle needs putting back and none ends inside the box. Before the box's
+// floor-side faces were left open and its face layers carried down to the floor's layer, fluid
+// crept under the face layer near the floor (74 put-backs; 16 with the edge twins alone).
+TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBack) {
+  Config c;
+  c.dimension = 3;
+  c.spacing = 0.025;
+  c.tank = test::box3(0, 0, 0, 1.0, 1.2, 0.3);  // high enough that no splash goes over
+  c.fluid_blocks = {test::box3(0, 0, 0, 0.3, 0.4, 0.3)};
+  c.obstacles = {test::box3(0.6, 0.0, 0.1, 0.7, 0.1, 0.2)};
+  c.viscosity = ViscosityParams{0.1};
+  auto sim = Simulation::create(c);
+  FrameStats st;
+  std::size_t put_back = 0, past = 0;
+  for (int frame = 1; frame <= 12; ++frame) {
+    sim->advance_to(0.05 * frame, st);
+    put_back += st.clamped;
+    const Snapshot s = sim->snapshot();
+    past = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      past += s.x[i] > 0.7f;
+      ASSERT_TRUE(std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && std::isfinite(s.z[i]));
+      EXPECT_FALSE(s.x[i] > 0.6f && s.x[i] < 0.7f && s.y[i] < 0.1f && s.z[i] > 0.1f &&
+                   s.z[i] < 0.2f)
+          << "particle " << i << " inside the obstacle at frame " << frame;
+    }
+  }
+  EXPECT_GT(past, 100u);  // the surge went over and around the box
+  EXPECT_EQ(put_back, 0u);
+}
+
 // Still water held for 5 s: at rest, the centre of mass stays put, density within 1 % for every
 // particle below the top two layers (the surface rows are short of neighbours in the summation).
 TEST(HardCases, HydrostaticTankHeldForFiveSeconds) {
