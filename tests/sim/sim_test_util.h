@@ -1,7 +1,12 @@
 // Shared helpers of the sim tests: scene configs built in C++ and small measurements.
 #pragma once
 
+#include <tbb/global_control.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -82,6 +87,95 @@ inline std::vector<std::pair<double, double>> read_tz_csv(const std::string& pat
     if (ls >> t >> comma >> z) rows.emplace_back(t, z);
   }
   return rows;
+}
+
+// Martin & Moyce comparison: advances sim through the data points with T = t sqrt(g/a) in
+// [0.4, 3.0] (a = kMartinMoyceA), printing each; the RMS of (Z_sim - Z_exp) / Z_exp, the points
+// used, the particles put back and the largest |rho/rho0 - 1| seen at the points.
+struct FrontFit {
+  double rms = 0.0, max_density_error = 0.0;
+  int points = 0;
+  std::size_t clamped = 0;
+};
+inline FrontFit martin_moyce_fit(Simulation& sim,
+                                 const std::vector<std::pair<double, double>>& data) {
+  const double a = kMartinMoyceA, tscale = std::sqrt(a / 9.81);
+  FrontFit fit;
+  double sum2 = 0.0;
+  FrameStats st;
+  for (const auto& [T, Z] : data) {
+    if (T < 0.4 || T > 3.0) continue;
+    sim.advance_to(T * tscale, st);
+    const double z = front_x(sim.snapshot(), 2.0 * sim.smoothing_length()) / a;
+    const double rel = (z - Z) / Z;
+    std::printf("T %.2f  Z exp %.3f  sim %.3f  rel %+.3f  (clamped %zu, max rho err %.4f)\n", T, Z,
+                z, rel, st.clamped, st.max_density_error);
+    sum2 += rel * rel;
+    ++fit.points;
+    fit.clamped += st.clamped;
+    fit.max_density_error = std::max(fit.max_density_error, st.max_density_error);
+  }
+  fit.rms = fit.points ? std::sqrt(sum2 / fit.points) : 0.0;
+  std::printf("RMS relative front error %.4f over %d points, max |rho/rho0 - 1| %.4f\n", fit.rms,
+              fit.points, fit.max_density_error);
+  return fit;
+}
+
+// Still water settled for `seconds` (20 frames): the mean |p - rho0 g (H - y)| / (rho0 g H) over
+// the particles below the top two layers, the last frame's stats, the particles put back, and
+// whether every particle is inside the tank.
+struct Settled {
+  double pressure_error = 0.0, speed_ratio = 0.0;  // max speed / sqrt(2 g H)
+  int below = 0, total = 0;
+  std::size_t clamped = 0;
+  bool inside = true;
+  FrameStats last;
+};
+inline Settled settle_tank(const Config& cfg, double seconds) {
+  auto sim = Simulation::create(cfg);
+  const double H = cfg.fluid_blocks[0].max[1], g = 9.81, rho0 = cfg.rest_density;
+  Settled r;
+  for (int f = 1; f <= 20; ++f) {
+    sim->advance_to(seconds * f / 20.0, r.last);
+    r.clamped += r.last.clamped;
+  }
+  const Snapshot s = sim->snapshot();
+  double err = 0.0;
+  r.total = static_cast<int>(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const float p[3] = {s.x[i], s.y[i], cfg.dimension == 3 ? s.z[i] : 0.0f};
+    for (int d = 0; d < cfg.dimension; ++d)
+      r.inside = r.inside && p[d] >= cfg.tank.min[d] && p[d] <= cfg.tank.max[d];
+    if (s.y[i] > H - 2.0 * cfg.spacing) continue;  // below the top two layers
+    err += std::abs(s.pressure[i] - rho0 * g * (H - s.y[i]));
+    ++r.below;
+  }
+  r.pressure_error = r.below ? err / r.below / (rho0 * g * H) : 0.0;
+  r.speed_ratio = r.last.max_speed / std::sqrt(2.0 * g * H);
+  std::printf(
+      "dim %d: mean |p - rho0 g (H - y)| / rho0 g H = %.4f, max speed %.5f m/s (%.3f %%), "
+      "mean / max density error %.4f / %.4f, clamped %zu\n",
+      cfg.dimension, r.pressure_error, r.last.max_speed, 100.0 * r.speed_ratio,
+      r.last.mean_density_error, r.last.max_density_error, r.clamped);
+  return r;
+}
+
+// Bitwise equality of two snapshots (every field, every particle).
+inline bool same_bytes(const Snapshot& a, const Snapshot& b) {
+  if (a.size() != b.size() || a.time != b.time) return false;
+  const std::vector<float>* fa[] = {&a.x, &a.y, &a.z, &a.vx, &a.vy, &a.vz, &a.density, &a.pressure};
+  const std::vector<float>* fb[] = {&b.x, &b.y, &b.z, &b.vx, &b.vy, &b.vz, &b.density, &b.pressure};
+  for (int f = 0; f < 8; ++f)
+    if (std::memcmp(fa[f]->data(), fb[f]->data(), fa[f]->size() * sizeof(float)) != 0) return false;
+  return true;
+}
+
+inline Snapshot run_with_threads(const Config& cfg, int threads, double t) {
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+  auto sim = Simulation::create(cfg);
+  FrameStats st;
+  sim->advance_to(t, st);
+  return sim->snapshot();
 }
 
 }  // namespace wcsph::sim::test

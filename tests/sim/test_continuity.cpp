@@ -24,73 +24,27 @@ TEST(Continuity, DamBreak2DRunsToT3AndItsFrontMatchesMartinMoyce) {
   const auto data =
       test::read_tz_csv(std::string(WCSPH_TEST_DATA_DIR) + "/martin_moyce_1952_square_front.csv");
   ASSERT_GE(data.size(), 15u);
-  const Config cfg = continuity(test::dam_break_2d(40));
-  auto sim = Simulation::create(cfg);
-  const double a = test::kMartinMoyceA, g = 9.81;
-  const double tscale = std::sqrt(a / g);
-  double sum2 = 0.0, max_err = 0.0;
-  int n = 0;
+  auto sim = Simulation::create(continuity(test::dam_break_2d(40)));
+  test::FrontFit fit;
+  ASSERT_NO_THROW(fit = test::martin_moyce_fit(*sim, data));
   FrameStats st;
-  for (const auto& [T, Z] : data) {
-    if (T < 0.4 || T > 3.0) continue;
-    ASSERT_NO_THROW(sim->advance_to(T * tscale, st)) << "at T = " << T;
-    const double z = test::front_x(sim->snapshot(), 2.0 * sim->smoothing_length()) / a;
-    const double rel = (z - Z) / Z;
-    std::printf("T %.2f  Z exp %.3f  sim %.3f  rel %+.3f  (clamped %zu, max rho err %.4f)\n", T, Z,
-                z, rel, st.clamped, st.max_density_error);
-    sum2 += rel * rel;
-    ++n;
-    max_err = std::max(max_err, st.max_density_error);
-    EXPECT_EQ(st.clamped, 0u);
-  }
-  ASSERT_NO_THROW(sim->advance_to(3.0 * tscale, st)) << "the guard stopped the run before T = 3";
-  max_err = std::max(max_err, st.max_density_error);
-  ASSERT_GE(n, 15);
-  const double rms = std::sqrt(sum2 / n);
-  std::printf("RMS relative front error %.4f over %d points, max |rho/rho0 - 1| %.4f\n", rms, n,
-              max_err);
-  EXPECT_LE(rms, 0.10);
+  ASSERT_NO_THROW(sim->advance_to(3.0 * std::sqrt(test::kMartinMoyceA / 9.81), st))
+      << "the guard stopped the run before T = 3";
+  ASSERT_GE(fit.points, 15);
+  EXPECT_EQ(fit.clamped + st.clamped, 0u);
+  EXPECT_LE(fit.rms, 0.10);
   // sound factor 10: ~1 % compression by design; without the diffusion the noise reaches 50 %
-  EXPECT_LT(max_err, 0.05);
+  EXPECT_LT(std::max(fit.max_density_error, st.max_density_error), 0.05);
 }
 
 void check_hydrostatic(const Config& cfg) {
-  auto sim = Simulation::create(cfg);
-  const double H = cfg.fluid_blocks[0].max[1], g = 9.81, rho0 = cfg.rest_density;
-  FrameStats st;
-  std::size_t clamped = 0;
-  for (int f = 1; f <= 20; ++f) {
-    ASSERT_NO_THROW(sim->advance_to(2.0 * f / 20.0, st));
-    clamped += st.clamped;
-  }
-  const Snapshot s = sim->snapshot();
-  double err = 0.0;
-  int n = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.y[i] > H - 2.0 * cfg.spacing) continue;  // below the top two layers
-    err += std::abs(s.pressure[i] - rho0 * g * (H - s.y[i]));
-    ++n;
-  }
-  ASSERT_GT(n, static_cast<int>(s.size() / 2));
-  const double rel = err / n / (rho0 * g * H), vref = std::sqrt(2.0 * g * H);
-  std::printf(
-      "dim %d: mean |p - rho0 g (H - y)| / rho0 g H = %.4f, max speed %.5f m/s (%.3f %%), "
-      "mean / max density error %.4f / %.4f\n",
-      cfg.dimension, rel, st.max_speed, 100.0 * st.max_speed / vref, st.mean_density_error,
-      st.max_density_error);
-  EXPECT_LT(rel, 0.05);
-  EXPECT_LT(st.max_speed, 0.01 * vref);
-  EXPECT_EQ(clamped, 0u);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    ASSERT_GE(s.x[i], cfg.tank.min[0]);
-    ASSERT_LE(s.x[i], cfg.tank.max[0]);
-    ASSERT_GE(s.y[i], cfg.tank.min[1]);
-    ASSERT_LE(s.y[i], cfg.tank.max[1]);
-    if (cfg.dimension == 3) {
-      ASSERT_GE(s.z[i], cfg.tank.min[2]);
-      ASSERT_LE(s.z[i], cfg.tank.max[2]);
-    }
-  }
+  test::Settled r;
+  ASSERT_NO_THROW(r = test::settle_tank(cfg, 2.0));
+  ASSERT_GT(r.below, r.total / 2);
+  EXPECT_LT(r.pressure_error, 0.05);
+  EXPECT_LT(r.speed_ratio, 0.01);
+  EXPECT_EQ(r.clamped, 0u);
+  EXPECT_TRUE(r.inside);
 }
 
 TEST(Continuity, HydrostaticTank2DSettles) {
@@ -161,24 +115,11 @@ TEST(Continuity, MomentumChangesOnlyByGravityWithoutWalls) {
   EXPECT_LT((mean - expect).norm(), 1e-12 * (spread + 9.81 * t));
 }
 
-Snapshot run_with_threads(const Config& cfg, int threads, double t) {
-  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
-  auto sim = Simulation::create(cfg);
-  FrameStats st;
-  sim->advance_to(t, st);
-  return sim->snapshot();
-}
-
 TEST(Continuity, DamBreakIsBitwiseIdenticalForOneAndTwoThreads) {
   const Config cfg = continuity(test::dam_break_2d(20));
   const double t = 1.5 * std::sqrt(test::kMartinMoyceA / 9.81);
-  const Snapshot s1 = run_with_threads(cfg, 1, t), s2 = run_with_threads(cfg, 2, t);
-  ASSERT_EQ(s1.size(), s2.size());
-  bool same = true;
-  for (auto f : {&Snapshot::x, &Snapshot::y, &Snapshot::vx, &Snapshot::vy, &Snapshot::density,
-                 &Snapshot::pressure})
-    same = same && std::memcmp((s1.*f).data(), (s2.*f).data(), s1.size() * sizeof(float)) == 0;
-  EXPECT_TRUE(same);
+  EXPECT_TRUE(
+      test::same_bytes(test::run_with_threads(cfg, 1, t), test::run_with_threads(cfg, 2, t)));
 }
 
 }  // namespace

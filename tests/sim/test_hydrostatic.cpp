@@ -27,45 +27,14 @@ namespace wcsph::sim {
 namespace {
 
 void check_hydrostatic(const Config& cfg, double settle, bool check_pressure) {
-  auto sim = Simulation::create(cfg);
-  const double H = cfg.fluid_blocks[0].max[1], g = 9.81, rho0 = cfg.rest_density;
-  FrameStats st;
-  std::size_t clamped = 0;
-  for (int f = 1; f <= 20; ++f) {
-    sim->advance_to(settle * f / 20.0, st);
-    clamped += st.clamped;
-  }
-  const Snapshot s = sim->snapshot();
-  double err = 0.0;
-  int n = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.y[i] > H - 2.0 * cfg.spacing) continue;  // below the top two layers
-    err += std::abs(s.pressure[i] - rho0 * g * (H - s.y[i]));
-    ++n;
-  }
-  ASSERT_GT(n, static_cast<int>(s.size() / 2));
-  const double rel = err / n / (rho0 * g * H);
-  const double vref = std::sqrt(2.0 * g * H);
-  std::printf(
-      "dim %d: mean |p - rho0 g (H - y)| / rho0 g H = %.4f, max speed %.5f m/s (%.3f %%), "
-      "mean density error %.4f, clamped %zu\n",
-      cfg.dimension, rel, st.max_speed, 100.0 * st.max_speed / vref, st.mean_density_error,
-      clamped);
+  const test::Settled r = test::settle_tank(cfg, settle);
+  ASSERT_GT(r.below, r.total / 2);
   if (check_pressure) {
-    EXPECT_LT(rel, 0.05);
+    EXPECT_LT(r.pressure_error, 0.05);
   }
-  EXPECT_LT(st.max_speed, 0.01 * vref);
-  EXPECT_EQ(clamped, 0u);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    ASSERT_GE(s.x[i], cfg.tank.min[0]);
-    ASSERT_LE(s.x[i], cfg.tank.max[0]);
-    ASSERT_GE(s.y[i], cfg.tank.min[1]);
-    ASSERT_LE(s.y[i], cfg.tank.max[1]);
-    if (cfg.dimension == 3) {
-      ASSERT_GE(s.z[i], cfg.tank.min[2]);
-      ASSERT_LE(s.z[i], cfg.tank.max[2]);
-    }
-  }
+  EXPECT_LT(r.speed_ratio, 0.01);
+  EXPECT_EQ(r.clamped, 0u);
+  EXPECT_TRUE(r.inside) << "a particle left the tank";
 }
 
 TEST(Hydrostatic, Tank2DSettlesToHydrostaticPressure) {

@@ -12,22 +12,8 @@
 namespace wcsph::sim {
 namespace {
 
-bool same_bytes(const Snapshot& a, const Snapshot& b) {
-  if (a.size() != b.size() || a.time != b.time) return false;
-  const std::vector<float>* fa[] = {&a.x, &a.y, &a.z, &a.vx, &a.vy, &a.vz, &a.density, &a.pressure};
-  const std::vector<float>* fb[] = {&b.x, &b.y, &b.z, &b.vx, &b.vy, &b.vz, &b.density, &b.pressure};
-  for (int f = 0; f < 8; ++f)
-    if (std::memcmp(fa[f]->data(), fb[f]->data(), fa[f]->size() * sizeof(float)) != 0) return false;
-  return true;
-}
-
-Snapshot run_with_threads(const Config& cfg, int threads, double t) {
-  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
-  auto sim = Simulation::create(cfg);
-  FrameStats st;
-  sim->advance_to(t, st);
-  return sim->snapshot();
-}
+using test::run_with_threads;
+using test::same_bytes;
 
 TEST(Solver, DamBreakIsBitwiseIdenticalForOneAndTwoThreads) {
   const Config cfg = test::dam_break_2d(40);
