@@ -1,5 +1,6 @@
-// Uniform-grid neighbour search (cell size = kernel support 2h) with a stable counting sort of the
-// points by cell, cells in row order (x fastest). Ihmsen et al. 2011 "A parallel SPH
+// Uniform-grid neighbour search with a stable counting sort of the points by cell, cells in row
+// order (x fastest); any cell size: the solver uses h, half the kernel support, and the ball query
+// for_each_range(p, radius, f). Ihmsen et al. 2011 "A parallel SPH
 // implementation on multi-core CPUs" (CGF 30), section 4 ("index sort"). Points outside the grid
 // fall into the border cells (clamping keeps neighbouring cells adjacent, so queries stay exact).
 #pragma once

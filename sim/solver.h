@@ -15,7 +15,10 @@
 //     walls. The rate is taken with the drift velocities, so rho advances like x (continuity_rate).
 //   Leapfrog (kick-drift-kick), symplectic Euler (kick, drift).
 // The interaction loops are templates over the kernel and the set of active terms, so a term
-// that is off costs no pass, no branch and no memory.
+// that is off costs no pass, no branch and no memory. Each step: sort by cell (cell h), per chunk
+// the neighbour lists then the density, then one fused force pass; the pair loops run in blocks
+// of neighbours the compiler vectorises and sum in list order, so any thread count gives the same
+// bits.
 #pragma once
 
 #include <cstdint>
