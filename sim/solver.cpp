@@ -555,8 +555,9 @@ void Solver<D>::dispatch(F&& f) const {
 }
 
 // Counting sort by cell and reordering of the fluid arrays into that order, every step (the
-// gather loops then walk neighbours nearly in memory order). The accelerations, pressures and
-// density rates are recomputed in the new order before anything reads them.
+// gather loops then walk neighbours nearly in memory order). Pressures and density rates are
+// recomputed in the new order before anything reads them; the accelerations are permuted too,
+// because after load_state the next kick reads them before an evaluation.
 template <int D>
 void Solver<D>::sort_by_cell() {
   const std::size_t n = x_.size();
@@ -573,6 +574,7 @@ void Solver<D>::sort_by_cell() {
   };
   perm_vec(x_);
   perm_vec(v_);
+  perm_vec(a_);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
       scratch_d_[k] = rho_[ord[k]];
