@@ -555,11 +555,11 @@ void Solver<D>::dispatch(F&& f) const {
 }
 
 // Counting sort by cell and reordering of the fluid arrays into that order, every step (the
-// gather loops then walk neighbours nearly in memory order). Pressures and density rates are
-// recomputed in the new order before anything reads them; the accelerations are permuted too,
-// because after load_state the next kick reads them before an evaluation.
+// gather loops then walk neighbours nearly in memory order). Pressures, density rates and (in a
+// step) accelerations are recomputed in the new order before anything reads them; after
+// load_state the next kick reads the loaded accelerations, so that call permutes them too.
 template <int D>
-void Solver<D>::sort_by_cell() {
+void Solver<D>::sort_by_cell(bool accelerations) {
   const std::size_t n = x_.size();
   grid_.build(x_.data(), n);
   const auto& ord = grid_.order();
@@ -574,7 +574,7 @@ void Solver<D>::sort_by_cell() {
   };
   perm_vec(x_);
   perm_vec(v_);
-  perm_vec(a_);
+  if (accelerations) perm_vec(a_);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
       scratch_d_[k] = rho_[ord[k]];
@@ -644,7 +644,7 @@ template <class K, bool kVisc, bool kSurf, bool kCont>
 void Solver<D>::evaluate(const K& kernel) {
   using clock = std::chrono::steady_clock;
   const auto t_begin = clock::now();
-  sort_by_cell();
+  sort_by_cell(false);
   const std::size_t n = x_.size();
   const std::size_t nchunks = chunks_.size();
   chunk_search_s_.assign(nchunks, 0.0);
@@ -1181,7 +1181,7 @@ void Solver<D>::load_state(std::istream& in) {
     // continuity: the next step's rate needs the neighbour lists of these positions; the saved
     // arrays are in the cell order of these positions (sorted by the last evaluation), so the
     // sort keeps the order and the lists are those of the uninterrupted run
-    sort_by_cell();
+    sort_by_cell(true);
     for_chunks(x_.size(),
                [&](std::size_t c, std::size_t b, std::size_t e) { search_chunk(c, b, e); });
   }

@@ -94,7 +94,7 @@ class Solver final : public Simulation {
   void evaluate(const K& kernel);
   template <class K>
   void continuity_rate(const K& kernel);
-  void sort_by_cell();
+  void sort_by_cell(bool accelerations);
   void search_chunk(std::size_t c, std::size_t b, std::size_t e);
   void step(double dt);
   void update_extrema();
