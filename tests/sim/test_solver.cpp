@@ -127,6 +127,26 @@ TEST(Solver, EffectsOnDemand) {
   EXPECT_LT(b.kinetic_energy, a.kinetic_energy);  // viscosity dissipates
 }
 
+// An effect at strength zero is the effect left out, to the bit (the viscous and cohesion terms
+// add exact zeros; nothing else in the step depends on them).
+TEST(Solver, ZeroStrengthEffectsGiveTheBitsOfNoEffect) {
+  const Config none = [] {
+    Config c = test::dam_break_2d(20);
+    c.viscosity.reset();
+    return c;
+  }();
+  Config zero = none;
+  zero.viscosity = ViscosityParams{0.0};
+  zero.surface_tension = SurfaceTensionParams{0.0};
+  const double t = 0.05;
+  const Snapshot a = run_with_threads(none, 2, t), b = run_with_threads(zero, 2, t);
+  EXPECT_TRUE(same_bytes(a, b));
+  // and a non-zero strength does change them
+  Config some = none;
+  some.viscosity = ViscosityParams{0.1};
+  EXPECT_FALSE(same_bytes(a, run_with_threads(some, 2, t)));
+}
+
 TEST(Solver, EstimateMatchesTheCreatedSolver) {
   for (int dim : {2, 3}) {
     Config cfg;
