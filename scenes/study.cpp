@@ -419,25 +419,7 @@ const std::vector<std::string>& study_columns() {
 std::vector<std::pair<double, double>> read_front_data(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the Martin & Moyce front data");
-  std::vector<std::pair<double, double>> rows;
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header) {
-      header = false;
-      continue;
-    }
-    std::istringstream ls(line);
-    double t = 0, z = 0;
-    char comma = 0;
-    if (!(ls >> t >> comma >> z) || comma != ',' || !std::isfinite(t) || !std::isfinite(z) ||
-        z <= 0.0)
-      throw std::runtime_error(path + ": expected \"T,Z\" rows with Z > 0, got \"" + line + "\"");
-    rows.emplace_back(t, z);
-  }
-  if (rows.empty()) throw std::runtime_error(path + ": no data rows");
-  return rows;
+  return sim::parse_front_rows(in, path);
 }
 
 double mesh_volume(const surface::Mesh& mesh) {

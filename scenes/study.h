@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/measure.h"  // surge_front
+#include "sim/measure.h"  // surge_front, parse_front_rows
 #include "sim/simulation.h"
 #include "surface/mesh.h"
 #include "surface/params.h"

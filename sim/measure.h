@@ -2,8 +2,14 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <istream>
 #include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/simulation.h"
@@ -28,6 +34,32 @@ inline double surge_front(const Snapshot& s, double r) {
     }
   }
   return s.size() ? static_cast<double>(s.x[order[0]]) : 0.0;
+}
+
+// Front measurements "T,Z" (Z > 0), after '#' comment lines and one header line, as in
+// martin_moyce_1952_square_front.csv; a malformed row or no row throws runtime_error naming
+// `source`. The caller opens the file (sim/ does no file I/O of its own).
+inline std::vector<std::pair<double, double>> parse_front_rows(std::istream& in,
+                                                               const std::string& source) {
+  std::vector<std::pair<double, double>> rows;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    std::istringstream ls(line);
+    double t = 0, z = 0;
+    char comma = 0;
+    if (!(ls >> t >> comma >> z) || comma != ',' || !std::isfinite(t) || !std::isfinite(z) ||
+        z <= 0.0)
+      throw std::runtime_error(source + ": expected \"T,Z\" rows with Z > 0, got \"" + line + "\"");
+    rows.emplace_back(t, z);
+  }
+  if (rows.empty()) throw std::runtime_error(source + ": no data rows");
+  return rows;
 }
 
 }  // namespace wcsph::sim

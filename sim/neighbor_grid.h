@@ -80,35 +80,13 @@ class UniformGrid {
   const std::vector<std::uint32_t>& order() const { return order_; }
   const std::vector<std::uint32_t>& cell_start() const { return cell_start_; }
 
-  // Calls f(begin, end) for the 3^(D-1) contiguous ranges of sorted indices (rows of three cells)
-  // that cover the cells around p.
-  template <class F>
-  void for_each_range(const Vec& p, F&& f) const {
-    const auto c = coords(p);
-    const int x0 = std::max(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims_[0] - 1);
-    const std::uint32_t nx = static_cast<std::uint32_t>(dims_[0]);
-    if constexpr (D == 2) {
-      for (int y = std::max(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y) {
-        const std::uint32_t row = static_cast<std::uint32_t>(y) * nx;
-        f(cell_start_[row + x0], cell_start_[row + x1 + 1]);
-      }
-    } else {
-      const std::uint32_t ny = static_cast<std::uint32_t>(dims_[1]);
-      for (int z = std::max(c[2] - 1, 0); z <= std::min(c[2] + 1, dims_[2] - 1); ++z) {
-        for (int y = std::max(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y) {
-          const std::uint32_t row = (static_cast<std::uint32_t>(z) * ny + y) * nx;
-          f(cell_start_[row + x0], cell_start_[row + x1 + 1]);
-        }
-      }
-    }
-  }
-
   // Calls f(begin, end) for contiguous ranges of sorted indices that together hold every point
   // within `radius` of p (and some farther ones): for each row of cells along x whose y (and z)
-  // slab comes within radius of p, the x run of cells the ball crosses. With cells smaller than
-  // the radius (cell = radius / 2: 5^D cells) this visits about half the candidates of the
-  // 3^D-cell stencil. Border cells extend to infinity, so points outside the grid are found too;
-  // the slab gaps are shrunk by a hair so rounding never drops a point.
+  // slab comes within radius of p, the x run of cells the ball crosses. On a filled 3D lattice with
+  // h = 1.2 dx and cell = radius / 2 = h this tests 147 candidates per point for 60 neighbours,
+  // against 373 for the 3^3 stencil of cells of the radius. Border cells extend to infinity, so
+  // points outside the grid are found too; the slab gaps are shrunk by a hair so rounding never
+  // drops a point.
   template <class F>
   void for_each_range(const Vec& p, double radius, F&& f) const {
     // in cell units p = cell c + u (u in [0, 1) inside the grid, beyond it outside); the cell at

@@ -19,7 +19,7 @@ namespace wcsph::sim {
 namespace {
 
 constexpr std::size_t kChunk = 256;     // fixed work unit: results never depend on threads
-constexpr std::uint32_t kBlock = 32;    // neighbours per block of the force loop
+constexpr std::uint32_t kBlock = 32;    // neighbours per block of the pair loops
 constexpr double kFixedDtFactor = 2.5;  // fixed_dt above this many limits is refused
 constexpr double kClampOffset = 0.25;   // put-back distance inside walls [dx]
 constexpr char kMagic[8] = {'W', 'C', 'S', 'P', 'H', 'S', '0', '1'};
@@ -346,8 +346,9 @@ double sound_speed(const Config& c) {
   return c.sound_factor * v;
 }
 
-// Neighbour-grid cell: half the support (5^D cells around a particle, about half the candidates
-// of 3^D cells of the support), or the support when the finer grid would hold more than 2^26
+// Neighbour-grid cell: half the support (rows of the 5^D cells around a particle trimmed to the
+// support ball: 147 candidates for 60 neighbours in 3D, 373 with 3^D cells of the support; see
+// UniformGrid::for_each_range), or the support when the finer grid would hold more than 2^26
 // cells (a tank far larger than its water).
 template <int D>
 double grid_cell(const Config& c) {
@@ -675,10 +676,10 @@ void Solver<D>::evaluate(const K& kernel) {
         double wf = w0;
         for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
           const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
-          alignas(64) double r2[kBlock];
-          for (std::uint32_t t = 0; t < nt; ++t) r2[t] = (xi - x_[nb[tb + t]]).squaredNorm();
-          for (std::uint32_t t = 0; t < nt; ++t) r2[t] = kernel.W(std::sqrt(r2[t]));
-          for (std::uint32_t t = 0; t < nt; ++t) wf += r2[t];
+          alignas(64) double w[kBlock];  // squared distances, then kernel values
+          for (std::uint32_t t = 0; t < nt; ++t) w[t] = (xi - x_[nb[tb + t]]).squaredNorm();
+          for (std::uint32_t t = 0; t < nt; ++t) w[t] = kernel.W(std::sqrt(w[t]));
+          for (std::uint32_t t = 0; t < nt; ++t) wf += w[t];
         }
         double wb = 0.0;
         const std::uint32_t* bb = L.boundary.data() + bbeg_[i];

@@ -69,24 +69,11 @@ inline double front_x(const Snapshot& s, double r) {
   return surge_front(s, r);
 }
 
-// T,Z rows of a CSV with '#' comment lines and one header line.
+// T,Z rows of the Martin & Moyce CSV (sim::parse_front_rows: the reader `wcsph study` uses).
 inline std::vector<std::pair<double, double>> read_tz_csv(const std::string& path) {
   std::ifstream in(path);
-  std::vector<std::pair<double, double>> rows;
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header) {
-      header = false;
-      continue;
-    }
-    std::istringstream ls(line);
-    double t, z;
-    char comma;
-    if (ls >> t >> comma >> z) rows.emplace_back(t, z);
-  }
-  return rows;
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  return parse_front_rows(in, path);
 }
 
 // Martin & Moyce comparison: advances sim through the data points with T = t sqrt(g/a) in

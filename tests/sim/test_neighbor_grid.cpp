@@ -58,23 +58,7 @@ void check_against_brute_force(unsigned seed) {
   for (std::size_t c = 0; c + 1 < start.size(); ++c)
     for (std::uint32_t k = start[c] + 1; k < start[c + 1]; ++k) ASSERT_LT(ord[k - 1], ord[k]);
 
-  const double r2max = cell * cell;
-  std::size_t total = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    std::vector<std::uint32_t> grid_nb, brute_nb;
-    grid.for_each_range(p[i], [&](std::uint32_t b, std::uint32_t e) {
-      for (std::uint32_t k = b; k < e; ++k)
-        if ((p[i] - p[ord[k]]).squaredNorm() <= r2max) grid_nb.push_back(ord[k]);
-    });
-    for (std::size_t j = 0; j < p.size(); ++j)
-      if ((p[i] - p[j]).squaredNorm() <= r2max) brute_nb.push_back(static_cast<std::uint32_t>(j));
-    std::sort(grid_nb.begin(), grid_nb.end());
-    ASSERT_EQ(grid_nb, brute_nb) << "point " << i;
-    total += brute_nb.size();
-  }
-  EXPECT_GT(total, 3 * p.size());  // the test actually sees neighbours
-
-  // the ball query, on grids with cells of the radius, half and a third of it
+  // the ball query against brute force, on grids with cells of the radius, half and a third of it
   for (double radius : {cell, 2.0 * cell, 3.0 * cell}) {
     std::size_t candidates = 0, found = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
