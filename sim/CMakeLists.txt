@@ -9,3 +9,6 @@ target_link_libraries(sim PUBLIC Eigen3::Eigen TBB::tbb)
 # sqrt without the errno check (the solver never reads errno): lets the pair loops vectorise;
 # results are unchanged (IEEE sqrt either way)
 target_compile_options(sim PRIVATE -fno-math-errno)
+# the vector instructions WCSPH_SIMD chose; no multiply-add contraction, so every choice gives the
+# same bits
+target_compile_options(sim PRIVATE -ffp-contract=off ${WCSPH_SIMD_FLAGS})

@@ -328,7 +328,11 @@ WallLayer wall_layer(const Config& c) {
 }
 
 double gravity_norm(const Config& c) {
-  return c.gravity.head(c.dimension).norm();
+  // a plain loop: Eigen's dynamic head().norm() trips GCC 12's -Wmaybe-uninitialized in the AVX-512
+  // intrinsics (GCC bug 105593)
+  double s = 0.0;
+  for (int d = 0; d < c.dimension; ++d) s += c.gravity[d] * c.gravity[d];
+  return std::sqrt(s);
 }
 
 double water_height(const Config& c) {
