@@ -15,11 +15,26 @@
 #include <sstream>
 #include <type_traits>
 
+#include "sim/candidates.h"
+
 namespace wcsph::sim {
 namespace {
 
-constexpr std::size_t kChunk = 256;     // fixed work unit: results never depend on threads
-constexpr std::uint32_t kBlock = 32;    // neighbours per block of the pair loops
+constexpr std::size_t kChunk = 256;   // fixed work unit: results never depend on threads
+constexpr std::uint32_t kBlock = 32;  // neighbours per block of the pair loops
+constexpr std::uint32_t kLanes = 8;   // partial sums of the pair loops (one AVX-512 register)
+static_assert(kBlock % kLanes == 0);
+
+// The pair loops sum into kLanes partial sums, lane l taking the neighbours l, l + kLanes, ... of
+// the list (a block's tail is padded with terms that are exactly zero), then add the lanes in
+// this fixed tree: the order is the source's, so every build (any vector width) and any thread
+// count gives the same bits, and the sums are not one chain of dependent additions.
+inline double lane_sum(const double* p) {
+  return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
+}
+inline std::uint32_t lane_round(std::uint32_t n) {
+  return (n + kLanes - 1) & ~(kLanes - 1);
+}
 constexpr double kFixedDtFactor = 2.5;  // fixed_dt above this many limits is refused
 constexpr double kClampOffset = 0.25;   // put-back distance inside walls [dx]
 constexpr char kMagic[8] = {'W', 'C', 'S', 'P', 'H', 'S', '0', '1'};
@@ -511,6 +526,10 @@ Solver<D>::Solver(const Config& config)
   });
   bnd_.resize(bx_.size());
   for (std::size_t k = 0; k < bx_.size(); ++k) bnd_[k] = {bx_[k], bpsi_[k]};
+  for (int d = 0; d < D; ++d) {
+    bc_[d].resize(bx_.size());
+    for (std::size_t k = 0; k < bx_.size(); ++k) bc_[d][k] = bx_[k][d];
+  }
   bnear_ = bgrid_.cells_near(bx_.data(), bx_.size(), support);
 
   // forces of the initial state
@@ -580,10 +599,12 @@ void Solver<D>::sort_by_cell(bool accelerations) {
   perm_vec(x_);
   perm_vec(v_);
   if (accelerations) perm_vec(a_);
+  for (int d = 0; d < D; ++d) xc_[d].resize(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
       scratch_d_[k] = rho_[ord[k]];
       scratch_id_[k] = id_[ord[k]];
+      for (int d = 0; d < D; ++d) xc_[d][k] = x_[k][d];
     }
   });
   rho_.swap(scratch_d_);
@@ -601,40 +622,28 @@ void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e) {
   L.fluid.clear();
   L.boundary.clear();
   const double R = 2.0 * h_, s2 = support2_;
-  struct Range {
-    std::uint32_t begin, end;
-  };
-  std::array<Range, 128> rows;  // (2 ceil(R / cell) + 1)^(D-1) <= 25 rows with cell = R / 2
-  auto scan = [&](const UniformGrid<D>& grid, const auto& pts, const Vec& xi, std::uint32_t self,
-                  std::vector<std::uint32_t>& out) {
+  std::array<IndexRange, 128> rows;  // (2 ceil(R / cell) + 1)^(D-1) <= 25 rows with cell = R / 2
+  auto scan = [&](const UniformGrid<D>& grid, const std::array<const double*, D>& coords,
+                  const Vec& xi, std::uint32_t self, std::vector<std::uint32_t>& out) {
     std::size_t nrows = 0, cand = 0;
     grid.for_each_range(xi, R, [&](std::uint32_t kb, std::uint32_t ke) {
       if (kb != ke) rows[nrows++] = {kb, ke};
       cand += ke - kb;
     });
-    std::size_t cnt = out.size();
-    out.resize(cnt + cand);
-    std::uint32_t* dst = out.data();
-    for (std::size_t r = 0; r < nrows; ++r)
-      for (std::uint32_t k = rows[r].begin; k < rows[r].end; ++k) {
-        dst[cnt] = k;
-        cnt += static_cast<std::size_t>(((xi - pts(k)).squaredNorm() < s2) & (k != self));
-      }
-    out.resize(cnt);
+    const std::size_t cnt = out.size();
+    out.resize(cnt + cand + kSelectSlack);
+    out.resize(select_within<D>(coords, xi.data(), rows.data(), nrows, s2, self, out.data(), cnt));
   };
+  std::array<const double*, D> fc, bc;
+  for (int d = 0; d < D; ++d) fc[d] = xc_[d].data(), bc[d] = bc_[d].data();
   const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
   for (std::size_t i = b; i < e; ++i) {
     const Vec xi = x_[i];
     fbeg_[i] = static_cast<std::uint32_t>(L.fluid.size());
-    scan(
-        grid_, [&](std::uint32_t k) -> const Vec& { return x_[k]; }, xi,
-        static_cast<std::uint32_t>(i), L.fluid);
+    scan(grid_, fc, xi, static_cast<std::uint32_t>(i), L.fluid);
     fcnt_[i] = static_cast<std::uint32_t>(L.fluid.size()) - fbeg_[i];
     bbeg_[i] = static_cast<std::uint32_t>(L.boundary.size());
-    if (bnear_[bgrid_.linear(bgrid_.coords(xi))]) {
-      const auto at = [&](std::uint32_t k) -> const Vec& { return bnd_[k].x; };
-      scan(bgrid_, at, xi, none, L.boundary);
-    }
+    if (bnear_[bgrid_.linear(bgrid_.coords(xi))]) scan(bgrid_, bc, xi, none, L.boundary);
     bcnt_[i] = static_cast<std::uint32_t>(L.boundary.size()) - bbeg_[i];
   }
 }
@@ -655,6 +664,7 @@ void Solver<D>::evaluate(const K& kernel) {
   chunk_search_s_.assign(nchunks, 0.0);
   chunk_total_s_.assign(nchunks, 0.0);
   const double B = B_, inv_rho0 = 1.0 / rho0_, m = mass_, w0 = kernel.W(0.0);
+  const double far2 = 4.0 * support2_;  // padding: kernel and gradient exactly zero
   const bool clamp = cfg_.clamp_negative_pressure;
   auto eos = [&](std::size_t i) {
     const double rho = rho_[i];
@@ -1086,6 +1096,7 @@ std::size_t Solver<D>::memory_bytes() const {
                   vb(bbeg_) + vb(bcnt_) + vb(scratch_vec_) + vb(scratch_d_) + vb(scratch_id_) +
                   vb(chunks_) + vb(chunk_search_s_) + vb(chunk_total_s_) + grid_.memory_bytes() +
                   bgrid_.memory_bytes();
+  for (int d = 0; d < D; ++d) b += vb(xc_[d]) + vb(bc_[d]);
   for (const ChunkLists& L : chunks_) b += vb(L.fluid) + vb(L.boundary);
   return b;
 }

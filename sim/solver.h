@@ -114,12 +114,14 @@ class Solver final : public Simulation {
   std::vector<double> rho_, p_, pr_;  // pr = p / rho^2
   std::vector<double> drho_;          // continuity only
   std::vector<std::uint32_t> id_;
+  std::array<std::vector<double>, D> xc_;  // x_ by coordinate, for the candidate test
 
   // boundary particles (static, in cell order)
   std::vector<Vec> bx_;
   std::vector<double> bpsi_;
-  std::vector<BoundarySample> bnd_;  // bx_, bpsi_ side by side for the pair loops
-  std::vector<std::uint8_t> bnear_;  // cells within the support of a boundary sample
+  std::vector<BoundarySample> bnd_;        // bx_, bpsi_ side by side for the pair loops
+  std::array<std::vector<double>, D> bc_;  // bx_ by coordinate
+  std::vector<std::uint8_t> bnear_;        // cells within the support of a boundary sample
   UniformGrid<D> bgrid_;
 
   // neighbour search: grid cells of h (half the support), arrays in cell order every step

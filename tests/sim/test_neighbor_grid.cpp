@@ -2,10 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
+#include "sim/candidates.h"
 #include "sim/neighbor_grid.h"
 
 namespace wcsph::sim {
@@ -97,6 +100,72 @@ TEST(NeighborGrid, MatchesBruteForce3D) {
 TEST(NeighborGrid, RefusesAbsurdCellCounts) {
   EXPECT_THROW(UniformGrid<3>(VecD<3>::Zero(), VecD<3>::Constant(1000.0), 1e-3),
                std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wcsph::sim
+
+namespace wcsph::sim {
+namespace {
+
+// The candidate test of the search (sim/candidates.h): the build's loop (AVX-512 where WCSPH_SIMD
+// chose it) and the portable loop select exactly the brute-force set, in range order, for ranges
+// of every length (block tails of 0..7), duplicates, points exactly on the support and the point
+// itself excluded.
+template <int D>
+void check_select_within(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::size_t n = 400;
+  std::array<std::vector<double>, D> c;
+  for (auto& v : c) v.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    for (int d = 0; d < D; ++d) c[d][k] = u(rng);
+  for (std::size_t k = 0; k < n; k += 37)  // duplicates of particle 0
+    for (int d = 0; d < D; ++d) c[d][k] = c[d][0];
+  const double R = 0.5, s2 = R * R;
+  for (int d = 0; d < D; ++d) c[d][5] = c[d][0];
+  c[0][5] = c[0][0] + R;  // on the support (to round-off)
+  std::array<const double*, D> coords;
+  for (int d = 0; d < D; ++d) coords[d] = c[d].data();
+  std::vector<IndexRange> ranges;
+  std::uniform_int_distribution<std::uint32_t> len(0, 20);
+  for (std::uint32_t b = 0; b < n;) {
+    const std::uint32_t e = std::min<std::uint32_t>(n, b + len(rng));
+    ranges.push_back({b, e});
+    b = e + (len(rng) % 3);  // gaps between ranges
+  }
+  for (std::uint32_t self : {0u, 5u, 399u}) {
+    double p[3] = {c[0][self], c[1][self], D == 3 ? c[D - 1][self] : 0.0};
+    std::vector<std::uint32_t> expect;
+    for (const IndexRange& r : ranges)
+      for (std::uint32_t k = r.begin; k < r.end; ++k) {
+        double d2 = 0.0;
+        for (int d = 0; d < D; ++d) d2 += (p[d] - c[d][k]) * (p[d] - c[d][k]);
+        if (d2 < s2 && k != self) expect.push_back(k);
+      }
+    ASSERT_GT(expect.size(), 10u);
+    for (bool vec : {true, false}) {
+      std::vector<std::uint32_t> out(3 + n + kSelectSlack, 7u);  // 3 entries already there
+      const std::size_t cnt =
+          vec ? select_within<D>(coords, p, ranges.data(), ranges.size(), s2, self, out.data(), 3)
+              : select_within_portable<D>(coords, p, ranges.data(), ranges.size(), s2, self,
+                                          out.data(), 3);
+      ASSERT_EQ(cnt, 3 + expect.size()) << (vec ? "build's loop" : "portable loop");
+      EXPECT_EQ(out[0], 7u);
+      EXPECT_TRUE(std::equal(expect.begin(), expect.end(), out.begin() + 3));
+    }
+  }
+}
+
+TEST(SelectWithin, BothLoopsMatchBruteForce2D) {
+  check_select_within<2>(11);
+}
+
+TEST(SelectWithin, BothLoopsMatchBruteForce3D) {
+  check_select_within<3>(12);
+  std::printf("select_within vectorised in this build: %s\n",
+              select_within_is_vectorised() ? "yes (AVX-512)" : "no");
 }
 
 }  // namespace
