@@ -20,21 +20,8 @@
 namespace wcsph::sim {
 namespace {
 
-constexpr std::size_t kChunk = 256;   // fixed work unit: results never depend on threads
-constexpr std::uint32_t kBlock = 32;  // neighbours per block of the pair loops
-constexpr std::uint32_t kLanes = 8;   // partial sums of the pair loops (one AVX-512 register)
-static_assert(kBlock % kLanes == 0);
-
-// The pair loops sum into kLanes partial sums, lane l taking the neighbours l, l + kLanes, ... of
-// the list (a block's tail is padded with terms that are exactly zero), then add the lanes in
-// this fixed tree: the order is the source's, so every build (any vector width) and any thread
-// count gives the same bits, and the sums are not one chain of dependent additions.
-inline double lane_sum(const double* p) {
-  return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
-}
-inline std::uint32_t lane_round(std::uint32_t n) {
-  return (n + kLanes - 1) & ~(kLanes - 1);
-}
+constexpr std::size_t kChunk = 256;     // fixed work unit: results never depend on threads
+constexpr std::uint32_t kBlock = 32;    // neighbours per block of the pair loops
 constexpr double kFixedDtFactor = 2.5;  // fixed_dt above this many limits is refused
 constexpr double kClampOffset = 0.25;   // put-back distance inside walls [dx]
 constexpr char kMagic[8] = {'W', 'C', 'S', 'P', 'H', 'S', '0', '1'};
@@ -664,7 +651,6 @@ void Solver<D>::evaluate(const K& kernel) {
   chunk_search_s_.assign(nchunks, 0.0);
   chunk_total_s_.assign(nchunks, 0.0);
   const double B = B_, inv_rho0 = 1.0 / rho0_, m = mass_, w0 = kernel.W(0.0);
-  const double far2 = 4.0 * support2_;  // padding: kernel and gradient exactly zero
   const bool clamp = cfg_.clamp_negative_pressure;
   auto eos = [&](std::size_t i) {
     const double rho = rho_[i];
