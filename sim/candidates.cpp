@@ -6,11 +6,12 @@
 #endif
 
 namespace wcsph::sim {
+namespace {
 
-template <int D>
-std::size_t select_within_portable(const std::array<const double*, D>& coords, const double* p,
-                                   const IndexRange* ranges, std::size_t nranges, double s2,
-                                   std::uint32_t self, std::uint32_t* dst, std::size_t cnt) {
+template <int D, bool kD2>
+std::size_t portable(const std::array<const double*, D>& coords, const double* p,
+                     const IndexRange* ranges, std::size_t nranges, double s2, std::uint32_t self,
+                     std::uint32_t* dst, double* d2out, std::size_t cnt) {
   for (std::size_t r = 0; r < nranges; ++r) {
     const std::uint32_t b = ranges[r].begin, e = ranges[r].end;
     for (std::uint32_t k = b; k < e; ++k) {
@@ -21,6 +22,7 @@ std::size_t select_within_portable(const std::array<const double*, D>& coords, c
         d2 += dz * dz;
       }
       dst[cnt] = k;
+      if constexpr (kD2) d2out[cnt] = d2;
       cnt += static_cast<std::size_t>((d2 < s2) & (k != self));
     }
   }
@@ -28,10 +30,10 @@ std::size_t select_within_portable(const std::array<const double*, D>& coords, c
 }
 
 #ifdef WCSPH_SELECT_AVX512
-template <int D>
-std::size_t select_within(const std::array<const double*, D>& coords, const double* p,
-                          const IndexRange* ranges, std::size_t nranges, double s2,
-                          std::uint32_t self, std::uint32_t* dst, std::size_t cnt) {
+template <int D, bool kD2>
+std::size_t avx512(const std::array<const double*, D>& coords, const double* p,
+                   const IndexRange* ranges, std::size_t nranges, double s2, std::uint32_t self,
+                   std::uint32_t* dst, double* d2out, std::size_t cnt) {
   const __m512d px = _mm512_set1_pd(p[0]), py = _mm512_set1_pd(p[1]);
   const __m512d pz = _mm512_set1_pd(D == 3 ? p[2] : 0.0);
   const __m512d lim = _mm512_set1_pd(s2);
@@ -59,35 +61,52 @@ std::size_t select_within(const std::array<const double*, D>& coords, const doub
       // compaction in a register, then a full store (a compress-store to memory is slow on Zen 4)
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + cnt),
                           _mm256_maskz_compress_epi32(hit, idx));
+      if constexpr (kD2) _mm512_storeu_pd(d2out + cnt, _mm512_maskz_compress_pd(hit, d2));
       cnt += static_cast<std::size_t>(__builtin_popcount(hit));
     }
   }
   return cnt;
 }
+#endif
 
-bool select_within_is_vectorised() {
-  return true;
+}  // namespace
+
+template <int D>
+std::size_t select_within_portable(const std::array<const double*, D>& coords, const double* p,
+                                   const IndexRange* ranges, std::size_t nranges, double s2,
+                                   std::uint32_t self, std::uint32_t* dst, double* d2,
+                                   std::size_t cnt) {
+  return d2 ? portable<D, true>(coords, p, ranges, nranges, s2, self, dst, d2, cnt)
+            : portable<D, false>(coords, p, ranges, nranges, s2, self, dst, d2, cnt);
 }
-#else
+
 template <int D>
 std::size_t select_within(const std::array<const double*, D>& coords, const double* p,
                           const IndexRange* ranges, std::size_t nranges, double s2,
-                          std::uint32_t self, std::uint32_t* dst, std::size_t cnt) {
-  return select_within_portable<D>(coords, p, ranges, nranges, s2, self, dst, cnt);
+                          std::uint32_t self, std::uint32_t* dst, double* d2, std::size_t cnt) {
+#ifdef WCSPH_SELECT_AVX512
+  return d2 ? avx512<D, true>(coords, p, ranges, nranges, s2, self, dst, d2, cnt)
+            : avx512<D, false>(coords, p, ranges, nranges, s2, self, dst, d2, cnt);
+#else
+  return select_within_portable<D>(coords, p, ranges, nranges, s2, self, dst, d2, cnt);
+#endif
 }
 
 bool select_within_is_vectorised() {
+#ifdef WCSPH_SELECT_AVX512
+  return true;
+#else
   return false;
-}
 #endif
+}
 
 #define WCSPH_SELECT_INSTANTIATE(D)                                                               \
   template std::size_t select_within<D>(const std::array<const double*, D>&, const double*,       \
                                         const IndexRange*, std::size_t, double, std::uint32_t,    \
-                                        std::uint32_t*, std::size_t);                             \
+                                        std::uint32_t*, double*, std::size_t);                    \
   template std::size_t select_within_portable<D>(                                                 \
       const std::array<const double*, D>&, const double*, const IndexRange*, std::size_t, double, \
-      std::uint32_t, std::uint32_t*, std::size_t);
+      std::uint32_t, std::uint32_t*, double*, std::size_t);
 WCSPH_SELECT_INSTANTIATE(2)
 WCSPH_SELECT_INSTANTIATE(3)
 #undef WCSPH_SELECT_INSTANTIATE

@@ -16,21 +16,22 @@ struct IndexRange {
 };
 
 // Appends to dst[cnt...] every k of the ranges with |p - x_k|^2 < s2 and k != self, ranges in
-// order; returns the new count. coords[d][k] is coordinate d of particle k. dst must have room
-// for cnt + (candidates in the ranges) + kSelectSlack entries (the vector loop stores whole
-// blocks).
+// order, and (if d2 is not null) |p - x_k|^2 to d2[cnt...]; returns the new count. coords[d][k]
+// is coordinate d of particle k. dst and d2 must have room for cnt + (candidates in the ranges) +
+// kSelectSlack entries (the vector loop stores whole blocks).
 inline constexpr std::size_t kSelectSlack = 8;
 
 template <int D>
 std::size_t select_within(const std::array<const double*, D>& coords, const double* p,
                           const IndexRange* ranges, std::size_t nranges, double s2,
-                          std::uint32_t self, std::uint32_t* dst, std::size_t cnt);
+                          std::uint32_t self, std::uint32_t* dst, double* d2, std::size_t cnt);
 
 // The portable loop, whatever the build (tests compare the two).
 template <int D>
 std::size_t select_within_portable(const std::array<const double*, D>& coords, const double* p,
                                    const IndexRange* ranges, std::size_t nranges, double s2,
-                                   std::uint32_t self, std::uint32_t* dst, std::size_t cnt);
+                                   std::uint32_t self, std::uint32_t* dst, double* d2,
+                                   std::size_t cnt);
 
 // True when select_within uses the AVX-512 loop in this build.
 bool select_within_is_vectorised();

@@ -604,14 +604,19 @@ void Solver<D>::sort_by_cell(bool accelerations) {
 // first, then each row's candidates are tested; the compaction writes every candidate and
 // advances only on a hit (no branch).
 template <int D>
-void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e) {
+void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e, PairDistances* d2) {
   ChunkLists& L = chunks_[c];
   L.fluid.clear();
   L.boundary.clear();
+  if (d2) {
+    d2->fluid.clear();
+    d2->boundary.clear();
+  }
   const double R = 2.0 * h_, s2 = support2_;
   std::array<IndexRange, 128> rows;  // (2 ceil(R / cell) + 1)^(D-1) <= 25 rows with cell = R / 2
   auto scan = [&](const UniformGrid<D>& grid, const std::array<const double*, D>& coords,
-                  const Vec& xi, std::uint32_t self, std::vector<std::uint32_t>& out) {
+                  const Vec& xi, std::uint32_t self, std::vector<std::uint32_t>& out,
+                  std::vector<double>* dist) {
     std::size_t nrows = 0, cand = 0;
     grid.for_each_range(xi, R, [&](std::uint32_t kb, std::uint32_t ke) {
       if (kb != ke) rows[nrows++] = {kb, ke};
@@ -619,7 +624,11 @@ void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e) {
     });
     const std::size_t cnt = out.size();
     out.resize(cnt + cand + kSelectSlack);
-    out.resize(select_within<D>(coords, xi.data(), rows.data(), nrows, s2, self, out.data(), cnt));
+    if (dist) dist->resize(cnt + cand + kSelectSlack);
+    const std::size_t end = select_within<D>(coords, xi.data(), rows.data(), nrows, s2, self,
+                                             out.data(), dist ? dist->data() : nullptr, cnt);
+    out.resize(end);
+    if (dist) dist->resize(end);
   };
   std::array<const double*, D> fc, bc;
   for (int d = 0; d < D; ++d) fc[d] = xc_[d].data(), bc[d] = bc_[d].data();
@@ -627,10 +636,11 @@ void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e) {
   for (std::size_t i = b; i < e; ++i) {
     const Vec xi = x_[i];
     fbeg_[i] = static_cast<std::uint32_t>(L.fluid.size());
-    scan(grid_, fc, xi, static_cast<std::uint32_t>(i), L.fluid);
+    scan(grid_, fc, xi, static_cast<std::uint32_t>(i), L.fluid, d2 ? &d2->fluid : nullptr);
     fcnt_[i] = static_cast<std::uint32_t>(L.fluid.size()) - fbeg_[i];
     bbeg_[i] = static_cast<std::uint32_t>(L.boundary.size());
-    if (bnear_[bgrid_.linear(bgrid_.coords(xi))]) scan(bgrid_, bc, xi, none, L.boundary);
+    if (bnear_[bgrid_.linear(bgrid_.coords(xi))])
+      scan(bgrid_, bc, xi, none, L.boundary, d2 ? &d2->boundary : nullptr);
     bcnt_[i] = static_cast<std::uint32_t>(L.boundary.size()) - bbeg_[i];
   }
 }
@@ -665,28 +675,26 @@ void Solver<D>::evaluate(const K& kernel) {
   // pass 1: lists, density, equation of state
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     const auto t0 = clock::now();
-    search_chunk(c, b, e);
+    PairDistances& d2 = d2_scratch_.local();
+    search_chunk(c, b, e, kCont ? nullptr : &d2);
     const auto t1 = clock::now();
     const ChunkLists& L = chunks_[c];
     for (std::size_t i = b; i < e; ++i) {
-      const Vec xi = x_[i];
-      const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
       if constexpr (!kCont) {
-        // blocks: squared distances gathered, kernel values in a vectorised loop, summed in order
+        // the squared distances of the search; kernel values in a vectorised loop, summed in order
+        const double* fd = d2.fluid.data() + fbeg_[i];
         double wf = w0;
         for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
           const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
-          alignas(64) double w[kBlock];  // squared distances, then kernel values
-          for (std::uint32_t t = 0; t < nt; ++t) w[t] = (xi - x_[nb[tb + t]]).squaredNorm();
-          for (std::uint32_t t = 0; t < nt; ++t) w[t] = kernel.W(std::sqrt(w[t]));
+          alignas(64) double w[kBlock];
+          for (std::uint32_t t = 0; t < nt; ++t) w[t] = kernel.W(std::sqrt(fd[tb + t]));
           for (std::uint32_t t = 0; t < nt; ++t) wf += w[t];
         }
         double wb = 0.0;
         const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
-        for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t) {
-          const BoundarySample& s = bnd_[bb[t]];
-          wb += s.psi * kernel.W((xi - s.x).norm());
-        }
+        const double* bd = d2.boundary.data() + bbeg_[i];
+        for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t)
+          wb += bnd_[bb[t]].psi * kernel.W(std::sqrt(bd[t]));
         rho_[i] = m * wf + wb;
         eos(i);
       } else {

@@ -21,6 +21,8 @@
 // bits.
 #pragma once
 
+#include <tbb/enumerable_thread_specific.h>
+
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -76,6 +78,10 @@ class Solver final : public Simulation {
   struct ChunkLists {
     std::vector<std::uint32_t> fluid, boundary;
   };
+  // Squared pair distances of one chunk's lists, from the search to the density sum.
+  struct PairDistances {
+    std::vector<double> fluid, boundary;
+  };
   // What the force loop reads of a neighbour, in one place: 64 bytes (one cache line) in 3D.
   struct alignas(D == 3 ? 64 : 16) FluidState {
     Vec x;
@@ -95,7 +101,7 @@ class Solver final : public Simulation {
   template <class K>
   void continuity_rate(const K& kernel);
   void sort_by_cell(bool accelerations);
-  void search_chunk(std::size_t c, std::size_t b, std::size_t e);
+  void search_chunk(std::size_t c, std::size_t b, std::size_t e, PairDistances* d2 = nullptr);
   void step(double dt);
   void update_extrema();
   std::size_t clamp_particle(Vec& x, Vec& v) const;
@@ -128,7 +134,8 @@ class Solver final : public Simulation {
   UniformGrid<D> grid_;
   std::vector<FluidState> state_;
   std::vector<ChunkLists> chunks_;
-  std::vector<double> chunk_search_s_, chunk_total_s_;  // thread seconds per chunk
+  tbb::enumerable_thread_specific<PairDistances> d2_scratch_;  // per thread, reused
+  std::vector<double> chunk_search_s_, chunk_total_s_;         // thread seconds per chunk
   std::vector<std::uint32_t> fbeg_, fcnt_, bbeg_, bcnt_;
   std::vector<Vec> scratch_vec_;
   std::vector<double> scratch_d_;

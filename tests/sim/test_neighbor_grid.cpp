@@ -137,24 +137,34 @@ void check_select_within(unsigned seed) {
   }
   for (std::uint32_t self : {0u, 5u, 399u}) {
     double p[3] = {c[0][self], c[1][self], D == 3 ? c[D - 1][self] : 0.0};
+    auto dist2 = [&](const double* q, std::uint32_t k) {
+      double d2 = 0.0;
+      for (int d = 0; d < D; ++d) d2 += (q[d] - c[d][k]) * (q[d] - c[d][k]);
+      return d2;
+    };
     std::vector<std::uint32_t> expect;
     for (const IndexRange& r : ranges)
-      for (std::uint32_t k = r.begin; k < r.end; ++k) {
-        double d2 = 0.0;
-        for (int d = 0; d < D; ++d) d2 += (p[d] - c[d][k]) * (p[d] - c[d][k]);
-        if (d2 < s2 && k != self) expect.push_back(k);
-      }
+      for (std::uint32_t k = r.begin; k < r.end; ++k)
+        if (dist2(p, k) < s2 && k != self) expect.push_back(k);
     ASSERT_GT(expect.size(), 10u);
-    for (bool vec : {true, false}) {
-      std::vector<std::uint32_t> out(3 + n + kSelectSlack, 7u);  // 3 entries already there
-      const std::size_t cnt =
-          vec ? select_within<D>(coords, p, ranges.data(), ranges.size(), s2, self, out.data(), 3)
-              : select_within_portable<D>(coords, p, ranges.data(), ranges.size(), s2, self,
-                                          out.data(), 3);
-      ASSERT_EQ(cnt, 3 + expect.size()) << (vec ? "build's loop" : "portable loop");
-      EXPECT_EQ(out[0], 7u);
-      EXPECT_TRUE(std::equal(expect.begin(), expect.end(), out.begin() + 3));
-    }
+    for (bool vec : {true, false})
+      for (bool dist : {true, false}) {
+        std::vector<std::uint32_t> out(3 + n + kSelectSlack, 7u);  // 3 entries already there
+        std::vector<double> d2(out.size(), -1.0);
+        double* d2p = dist ? d2.data() : nullptr;
+        const std::size_t cnt =
+            vec ? select_within<D>(coords, p, ranges.data(), ranges.size(), s2, self, out.data(),
+                                   d2p, 3)
+                : select_within_portable<D>(coords, p, ranges.data(), ranges.size(), s2, self,
+                                            out.data(), d2p, 3);
+        ASSERT_EQ(cnt, 3 + expect.size()) << (vec ? "build's loop" : "portable loop");
+        EXPECT_EQ(out[0], 7u);
+        EXPECT_TRUE(std::equal(expect.begin(), expect.end(), out.begin() + 3));
+        if (!dist) continue;
+        EXPECT_EQ(d2[2], -1.0);
+        for (std::size_t t = 0; t < expect.size(); ++t)  // the brute-force distance, bitwise
+          EXPECT_EQ(d2[3 + t], dist2(p, expect[t]));
+      }
   }
 }
 
