@@ -87,17 +87,31 @@ class UniformGrid {
   // against 373 for the 3^3 stencil of cells of the radius. Border cells extend to infinity, so
   // points outside the grid are found too; the slab gaps are shrunk by a hair so rounding never
   // drops a point.
+  // With prepare_ball(radius) first, queries of that radius away from the grid's border read the
+  // rows from a table (the same ranges, a little wider: see prepare_ball).
   template <class F>
   void for_each_range(const Vec& p, double radius, F&& f) const {
     // in cell units p = cell c + u (u in [0, 1) inside the grid, beyond it outside); the cell at
     // offset k >= 1 is k - u away, the one at -k is u + k - 1 away (border cells reach out)
     std::array<int, D> c;
     std::array<double, D> u;
+    bool interior = radius == ball_radius_;
     for (int d = 0; d < D; ++d) {
       const double t = (p[d] - lo_[d]) * inv_cell_;
       const double cl = std::clamp(std::floor(t), 0.0, static_cast<double>(dims_[d] - 1));
       c[d] = static_cast<int>(cl);
       u[d] = t - cl;
+      interior &= c[d] >= ball_reach_ && c[d] + ball_reach_ < dims_[d] && u[d] >= 0.0 && u[d] < 1.0;
+    }
+    if (interior) {
+      int bin = 0;
+      for (int d = D - 1; d >= 0; --d)
+        bin = bin * kBallBins + std::min(static_cast<int>(u[d] * kBallBins), kBallBins - 1);
+      const std::uint32_t* cs = cell_start_.data() + linear(c);
+      const BallRow* row = ball_rows_.data() + ball_first_[bin];
+      const BallRow* end = ball_rows_.data() + ball_first_[bin + 1];
+      for (; row != end; ++row) f(cs[row->first], cs[row->last]);
+      return;
     }
     const double rc = radius * inv_cell_, rc2 = rc * rc, slack = 1e-9;
     const int reach = static_cast<int>(std::ceil(rc));
@@ -150,6 +164,46 @@ class UniformGrid {
     }
   }
 
+  // Tables for queries of `radius` (the solver's support): the cell is cut into kBallBins^D boxes
+  // of the point's position; for each box and each row of cells (dy, dz) within reach, the x run
+  // of cells the ball can cross from anywhere in the box (the slab gaps and the run's ends taken
+  // at the box's near corner), as offsets of the linear cell index. A query then reads its rows
+  // instead of solving for them: a few percent more candidates, none missed.
+  void prepare_ball(double radius) {
+    const double rc = radius * inv_cell_, rc2 = rc * rc, slack = 1e-9;
+    ball_reach_ = static_cast<int>(std::ceil(rc));
+    if (ball_reach_ > 7) return;  // the general query serves such radii
+    ball_radius_ = radius;
+    ball_rows_.clear();
+    ball_first_.assign(1, 0);
+    const int r = ball_reach_, nb = kBallBins;
+    const double bw = 1.0 / nb;
+    // the smallest gap from a box [lo, lo + bw) to the slab of cells at offset k
+    auto gap = [&](int k, double lo) {
+      const double g = k > 0 ? k - (lo + bw) : (k < 0 ? lo - 1.0 - k : 0.0);
+      return std::max(g - slack, 0.0);
+    };
+    const long nx = dims_[0], nxy = D == 3 ? static_cast<long>(dims_[0]) * dims_[1] : 0;
+    const int zr = D == 3 ? r : 0;
+    for (int bin = 0; bin < static_cast<int>(std::pow(nb, D)); ++bin) {
+      std::array<double, 3> lo{0, 0, 0};
+      for (int d = 0, b = bin; d < D; ++d, b /= nb) lo[d] = (b % nb) * bw;
+      for (int dz = -zr; dz <= zr; ++dz)
+        for (int dy = -r; dy <= r; ++dy) {
+          const double gy = gap(dy, lo[1]), gz = D == 3 ? gap(dz, lo[2]) : 0.0;
+          const double rest = rc2 - gy * gy - gz * gz;
+          if (rest < 0.0) continue;
+          const double w = std::sqrt(rest) + slack;
+          const int a = std::max(static_cast<int>(std::floor(lo[0] - w)), -r);
+          const int b = std::min(static_cast<int>(std::floor(lo[0] + bw + w)), r);
+          const long base = dz * nxy + dy * nx;
+          ball_rows_.push_back(
+              {static_cast<std::int32_t>(base + a), static_cast<std::int32_t>(base + b + 1)});
+        }
+      ball_first_.push_back(static_cast<std::uint32_t>(ball_rows_.size()));
+    }
+  }
+
   // Flags of the cells that hold a point within `radius` of one of pts (conservatively: every
   // cell within ceil(radius / cell) cells of a point's cell).
   std::vector<std::uint8_t> cells_near(const Vec* pts, std::size_t n, double radius) const {
@@ -176,8 +230,10 @@ class UniformGrid {
   }
 
   std::size_t memory_bytes() const {
-    return (cell_start_.capacity() + fill_.capacity() + order_.capacity() + cell_of_.capacity()) *
-           sizeof(std::uint32_t);
+    return (cell_start_.capacity() + fill_.capacity() + order_.capacity() + cell_of_.capacity() +
+            ball_first_.capacity()) *
+               sizeof(std::uint32_t) +
+           ball_rows_.capacity() * sizeof(BallRow);
   }
 
  private:
@@ -185,6 +241,15 @@ class UniformGrid {
   double cell_ = 1.0, inv_cell_ = 1.0;
   std::array<int, D> dims_{};
   std::vector<std::uint32_t> cell_start_, fill_, order_, cell_of_;
+  // prepare_ball's tables
+  static constexpr int kBallBins = 4;
+  struct BallRow {
+    std::int32_t first, last;  // cell_start_ offsets of the run's begin and end from the cell
+  };
+  double ball_radius_ = -1.0;
+  int ball_reach_ = 0;
+  std::vector<BallRow> ball_rows_;
+  std::vector<std::uint32_t> ball_first_;  // per box: its first row
 };
 
 }  // namespace wcsph::sim

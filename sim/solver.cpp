@@ -442,6 +442,8 @@ Solver<D>::Solver(const Config& config)
   const double cell = grid_cell<D>(cfg_);
   grid_ = UniformGrid<D>(glo, ghi, cell);
   bgrid_ = UniformGrid<D>(glo, ghi, cell);
+  grid_.prepare_ball(support);
+  bgrid_.prepare_ball(support);
 
   // fluid lattice
   const ParticleEstimate est = estimate_d<D>(cfg_);

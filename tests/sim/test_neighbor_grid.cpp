@@ -79,6 +79,32 @@ void check_against_brute_force(unsigned seed) {
       found += brute_nb.size();
     }
     EXPECT_GT(found, 3 * p.size());
+    // the table-driven query of a prepared radius: the same neighbours, ranges ascending, at
+    // most 30 % more candidates than the exact rows
+    UniformGrid<D> prepared = grid;
+    prepared.prepare_ball(radius);
+    std::size_t candidates_prepared = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      std::vector<std::uint32_t> exact, table;
+      std::uint32_t last_end = 0;
+      auto collect = [&](std::vector<std::uint32_t>& out, std::uint32_t b, std::uint32_t e) {
+        for (std::uint32_t k = b; k < e; ++k)
+          if ((p[i] - p[ord[k]]).squaredNorm() <= radius * radius) out.push_back(ord[k]);
+      };
+      grid.for_each_range(p[i], radius,
+                          [&](std::uint32_t b, std::uint32_t e) { collect(exact, b, e); });
+      prepared.for_each_range(p[i], radius, [&](std::uint32_t b, std::uint32_t e) {
+        if (b != e) {
+          ASSERT_LE(last_end, b) << "ranges out of order, point " << i;
+          last_end = e;
+        }
+        candidates_prepared += e - b;
+        collect(table, b, e);
+      });
+      ASSERT_EQ(table, exact) << "point " << i << ", radius " << radius;
+    }
+    EXPECT_GE(candidates_prepared, candidates);
+    EXPECT_LT(static_cast<double>(candidates_prepared), 1.3 * static_cast<double>(candidates));
     // the pruned rows visit fewer candidates than the full (2 radius / cell + 1)^D stencil
     const double stencil = std::pow(2.0 * std::ceil(radius / cell) + 1.0, D) *
                            static_cast<double>(p.size() * p.size()) / std::pow(10.0, D);
