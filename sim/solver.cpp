@@ -617,8 +617,8 @@ void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e, PairDi
   const double R = 2.0 * h_, s2 = support2_;
   std::array<IndexRange, 128> rows;  // (2 ceil(R / cell) + 1)^(D-1) <= 25 rows with cell = R / 2
   auto scan = [&](const UniformGrid<D>& grid, const std::array<const double*, D>& coords,
-                  const Vec& xi, std::uint32_t self, std::vector<std::uint32_t>& out,
-                  std::vector<double>* dist) {
+                  const Vec& xi, std::uint32_t self, ListVec<std::uint32_t>& out,
+                  ListVec<double>* dist) {
     std::size_t nrows = 0, cand = 0;
     grid.for_each_range(xi, R, [&](std::uint32_t kb, std::uint32_t ke) {
       if (kb != ke) rows[nrows++] = {kb, ke};

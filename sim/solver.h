@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/kernels.h"
@@ -75,12 +76,34 @@ class Solver final : public Simulation {
   double mean_neighbors() const;
 
  private:
+  // The search grows its lists by the candidates of a particle and trims them to the hits: an
+  // allocator that leaves new elements uninitialised spares zeroing what is overwritten anyway.
+  template <class T>
+  struct UninitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+      using other = UninitAllocator<U>;
+    };
+    UninitAllocator() = default;
+    template <class U>
+    UninitAllocator(const UninitAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept {
+      ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... A>
+    void construct(U* p, A&&... a) {
+      ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+  };
+  template <class T>
+  using ListVec = std::vector<T, UninitAllocator<T>>;
   struct ChunkLists {
-    std::vector<std::uint32_t> fluid, boundary;
+    ListVec<std::uint32_t> fluid, boundary;
   };
   // Squared pair distances of one chunk's lists, from the search to the density sum.
   struct PairDistances {
-    std::vector<double> fluid, boundary;
+    ListVec<double> fluid, boundary;
   };
   // What the force loop reads of a neighbour, in one place: 64 bytes (one cache line) in 3D.
   struct alignas(D == 3 ? 64 : 16) FluidState {
