@@ -17,6 +17,10 @@
 
 #include "sim/candidates.h"
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace wcsph::sim {
 namespace {
 
@@ -567,6 +571,62 @@ void Solver<D>::dispatch(F&& f) const {
     with_kernel(wendland_);
 }
 
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+#define WCSPH_GATHER_AVX512 1
+// The force loop's gather of eight 3D neighbours: their 64-byte records {x, p/rho^2, v, rho} as
+// eight registers, transposed to one register per field, the pair quantities x_ij, |x_ij|^2 (as
+// (x^2 + y^2) + z^2), p_j/rho_j^2, (v_i - v_j) . x_ij and rho_j stored to dst[0..6] + 0..7, the
+// same operations as the scalar loop (same bits). False, with nothing stored, if a pair is closer
+// than sqrt(tiny2) (the scalar loop gives such pairs their fixed direction).
+template <bool kVisc>
+inline bool gather8_avx512(const double* base, const std::uint32_t* nb, const double* xi,
+                           const double* vi, double tiny2, double* const* dst) {
+  __m512d r[8];
+  for (int k = 0; k < 8; ++k) r[k] = _mm512_load_pd(base + 8 * static_cast<std::size_t>(nb[k]));
+  __m512d t[8], u[8];
+  // the zero-masked forms with a full mask: the plain ones trip GCC 12's -Wmaybe-uninitialized
+  const __mmask8 all = 0xFF;
+  for (int k = 0; k < 4; ++k) {
+    t[2 * k] = _mm512_maskz_unpacklo_pd(all, r[2 * k], r[2 * k + 1]);
+    t[2 * k + 1] = _mm512_maskz_unpackhi_pd(all, r[2 * k], r[2 * k + 1]);
+  }
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  for (int g = 0; g < 2; ++g)  // records 0-3 (g = 0) and 4-7 (g = 1)
+    for (int k = 0; k < 2; ++k) {
+      u[4 * g + k] = _mm512_permutex2var_pd(t[4 * g + k], lo, t[4 * g + 2 + k]);
+      u[4 * g + 2 + k] = _mm512_permutex2var_pd(t[4 * g + k], hi, t[4 * g + 2 + k]);
+    }
+  // field f of the eight records: u[f % 4] (records 0-3) and u[4 + f % 4] (4-7), 256-bit half f / 4
+  __m512d f[8];
+  for (int k = 0; k < 4; ++k) {
+    f[k] = _mm512_maskz_shuffle_f64x2(all, u[k], u[4 + k], 0x44);
+    f[4 + k] = _mm512_maskz_shuffle_f64x2(all, u[k], u[4 + k], 0xEE);
+  }
+  const __m512d dx = _mm512_sub_pd(_mm512_set1_pd(xi[0]), f[0]);
+  const __m512d dy = _mm512_sub_pd(_mm512_set1_pd(xi[1]), f[1]);
+  const __m512d dz = _mm512_sub_pd(_mm512_set1_pd(xi[2]), f[2]);
+  const __m512d q2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                   _mm512_mul_pd(dz, dz));
+  if (_mm512_cmp_pd_mask(q2, _mm512_set1_pd(tiny2), _CMP_LT_OQ)) return false;
+  _mm512_store_pd(dst[0], dx);
+  _mm512_store_pd(dst[1], dy);
+  _mm512_store_pd(dst[2], dz);
+  _mm512_store_pd(dst[3], q2);
+  _mm512_store_pd(dst[4], f[3]);
+  if constexpr (kVisc) {
+    const __m512d ux = _mm512_sub_pd(_mm512_set1_pd(vi[0]), f[4]);
+    const __m512d uy = _mm512_sub_pd(_mm512_set1_pd(vi[1]), f[5]);
+    const __m512d uz = _mm512_sub_pd(_mm512_set1_pd(vi[2]), f[6]);
+    _mm512_store_pd(dst[5],
+                    _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ux, dx), _mm512_mul_pd(uy, dy)),
+                                  _mm512_mul_pd(uz, dz)));
+    _mm512_store_pd(dst[6], f[7]);
+  }
+  return true;
+}
+#endif
+
 // Counting sort by cell and reordering of the fluid arrays into that order, every step (the
 // gather loops then walk neighbours nearly in memory order). Pressures, density rates and (in a
 // step) accelerations are recomputed in the new order before anything reads them; after
@@ -730,7 +790,19 @@ void Solver<D>::evaluate(const K& kernel) {
         const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
         alignas(64) double dx[D][kBlock], r2[kBlock], prj[kBlock], coef[kBlock];
         [[maybe_unused]] alignas(64) double vx[kBlock], rhoj[kBlock], w[kBlock];
-        for (std::uint32_t t = 0; t < nt; ++t) {
+        std::uint32_t t0 = 0;
+#ifdef WCSPH_GATHER_AVX512
+        if constexpr (D == 3) {
+          const double* base = reinterpret_cast<const double*>(state_.data());
+          for (; t0 + 8 <= nt; t0 += 8) {
+            double* dst[8] = {dx[0] + t0, dx[1] + t0, dx[2] + t0, r2 + t0,
+                              prj + t0,   vx + t0,    rhoj + t0,  nullptr};
+            if (!gather8_avx512<kVisc>(base, nb + tb + t0, xi.data(), vi.data(), tiny2, dst))
+              break;  // a coincident pair: this block and the rest by the loop below
+          }
+        }
+#endif
+        for (std::uint32_t t = t0; t < nt; ++t) {
           const std::uint32_t j = nb[tb + t];
           const FluidState& sj = state_[j];
           Vec xij = xi - sj.x;
