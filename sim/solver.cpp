@@ -24,8 +24,10 @@
 namespace wcsph::sim {
 namespace {
 
-constexpr std::size_t kChunk = 256;     // fixed work unit: results never depend on threads
-constexpr std::uint32_t kBlock = 32;    // neighbours per block of the pair loops
+constexpr std::size_t kChunk = 256;   // fixed work unit: results never depend on threads
+constexpr std::uint32_t kBlock = 32;  // neighbours per block of the pair loops
+constexpr std::uint32_t kLanes = 8;   // partial sums of the pair loops (one AVX-512 register)
+static_assert(kBlock % kLanes == 0);
 constexpr double kFixedDtFactor = 2.5;  // fixed_dt above this many limits is refused
 constexpr double kClampOffset = 0.25;   // put-back distance inside walls [dx]
 constexpr char kMagic[8] = {'W', 'C', 'S', 'P', 'H', 'S', '0', '1'};
@@ -627,6 +629,17 @@ inline bool gather8_avx512(const double* base, const std::uint32_t* nb, const do
 }
 #endif
 
+// The pair loops add into kLanes partial sums, lane l taking the neighbours l, l + kLanes, ... of
+// the list (a block's tail adds zeros), then the lanes in this fixed tree. The order is the
+// source's, so every build (any vector width) and any thread count gives the same bits, and a sum
+// is not one chain of dependent additions.
+inline double lane_sum(const double* p) {
+  return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
+}
+inline std::uint32_t lane_round(std::uint32_t n) {
+  return (n + kLanes - 1) & ~(kLanes - 1);
+}
+
 // Counting sort by cell and reordering of the fluid arrays into that order, every step (the
 // gather loops then walk neighbours nearly in memory order). Pressures, density rates and (in a
 // step) accelerations are recomputed in the new order before anything reads them; after
@@ -743,15 +756,18 @@ void Solver<D>::evaluate(const K& kernel) {
     const ChunkLists& L = chunks_[c];
     for (std::size_t i = b; i < e; ++i) {
       if constexpr (!kCont) {
-        // the squared distances of the search; kernel values in a vectorised loop, summed in order
+        // the squared distances of the search; kernel values and lane sums in vectorised loops
         const double* fd = d2.fluid.data() + fbeg_[i];
-        double wf = w0;
+        alignas(64) double part[kLanes] = {};
         for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
-          const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
+          const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb), nl = lane_round(nt);
           alignas(64) double w[kBlock];
           for (std::uint32_t t = 0; t < nt; ++t) w[t] = kernel.W(std::sqrt(fd[tb + t]));
-          for (std::uint32_t t = 0; t < nt; ++t) wf += w[t];
+          for (std::uint32_t t = nt; t < nl; ++t) w[t] = 0.0;
+          for (std::uint32_t t = 0; t < nl; t += kLanes)
+            for (std::uint32_t l = 0; l < kLanes; ++l) part[l] += w[t + l];
         }
+        const double wf = w0 + lane_sum(part);
         double wb = 0.0;
         const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
         const double* bd = d2.boundary.data() + bbeg_[i];
