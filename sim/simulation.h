@@ -23,6 +23,11 @@ struct Box {
 enum class DensityMethod { kSummation, kContinuity };
 enum class KernelType { kCubicSpline, kWendlandC2 };
 enum class Integrator { kSymplecticEuler, kLeapfrog };
+// Wall model. kAkinciLayer: one layer of samples ~1.1 dx behind each face with weighted Akinci 2012
+// volumes and the energy-consistent wall term (eq. 10). kAdamiLattice: the fluid lattice continued
+// into the walls, as many layers as the support reaches, with the extrapolated wall pressure of
+// Adami, Hu & Adams 2012 (J. Comput. Phys. 231, eq. 27) in the symmetric pressure force.
+enum class WallModel { kAkinciLayer, kAdamiLattice };
 
 // Artificial viscosity (Monaghan 1992, as in Becker & Teschner 2007 eq. 11).
 struct ViscosityParams {
@@ -48,6 +53,7 @@ struct Config {
   DensityMethod density = DensityMethod::kSummation;
   KernelType kernel = KernelType::kCubicSpline;
   Integrator integrator = Integrator::kLeapfrog;
+  WallModel wall_model = WallModel::kAkinciLayer;
   double smoothing_ratio = 1.2;  // h / dx
   double sound_factor = 10.0;    // c = sound_factor * sqrt(2 g H) unless speed_of_sound is set
   std::optional<double> speed_of_sound;

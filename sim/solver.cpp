@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -263,6 +264,83 @@ void generate_boundary(const Config& c, double support, double offset, F&& emit)
   }
 }
 
+// Wall samples of the lattice model (WallModel::kAdamiLattice): each body is cut into cells of
+// spacing s_d = extent_d / round(extent_d / dx) (dx on a box that fits the lattice) and a sample
+// sits at the centre of every cell within `layers` cells of a wall face, so the samples continue
+// the fluid lattice (first fluid row dx/2 in front of the face, wall rows dx/2, 3dx/2, ... behind
+// it) and fill the corners and edges exactly, concave (tank) and convex (obstacle) alike. The tank
+// is the shell of `layers` cells around its interior (open top: the side walls end at the top);
+// an obstacle is the band of its interior cells within `layers` cells of a face that is not on a
+// tank wall, clipped to the tank. emit(p, cell volume, body): body 0 is the tank, o + 1 obstacle o.
+template <int D, class F>
+void generate_wall_lattice(const Config& c, double support, F&& emit) {
+  const double dx = c.spacing;
+  const VecD<D> tlo = to_vec<D>(c.tank.min), thi = to_vec<D>(c.tank.max);
+  auto cells = [&](const Box& b, std::array<long, 3>& n, std::array<double, 3>& sp) {
+    double vol = 1.0;
+    for (int d = 0; d < D; ++d) {
+      n[d] = std::max(1L, std::lround((b.max[d] - b.min[d]) / dx));
+      sp[d] = (b.max[d] - b.min[d]) / static_cast<double>(n[d]);
+      vol *= sp[d];
+    }
+    return vol;
+  };
+  // rows (l + 1/2) s behind the face for l < L: all the support reaches from the face
+  auto layers = [&](const std::array<double, 3>& sp) {
+    double smin = sp[0];
+    for (int d = 1; d < D; ++d) smin = std::min(smin, sp[d]);
+    return std::clamp(static_cast<long>(std::ceil(support / smin - 0.5 - 1e-9)), 1L, 64L);
+  };
+  {
+    std::array<long, 3> n{1, 1, 1};
+    std::array<double, 3> sp{0, 0, 0};
+    const double vol = cells(c.tank, n, sp);
+    const long L = layers(sp);
+    std::array<long, 3> i0{0, 0, 0}, i1{0, 0, 0};
+    for (int d = 0; d < D; ++d) {
+      i0[d] = -L;
+      i1[d] = d == 1 ? n[d] - 1 : n[d] + L - 1;
+    }
+    for (long k = i0[2]; k <= i1[2]; ++k)
+      for (long j = i0[1]; j <= i1[1]; ++j)
+        for (long i = i0[0]; i <= i1[0]; ++i) {
+          const long idx[3] = {i, j, k};
+          bool outside = false;
+          VecD<D> p;
+          for (int d = 0; d < D; ++d) {
+            outside = outside || idx[d] < 0 || idx[d] >= n[d];
+            p[d] = c.tank.min[d] + (static_cast<double>(idx[d]) + 0.5) * sp[d];
+          }
+          if (outside) emit(p, vol, 0u);
+        }
+  }
+  for (std::size_t o = 0; o < c.obstacles.size(); ++o) {
+    const Box& b = c.obstacles[o];
+    std::array<long, 3> n{1, 1, 1};
+    std::array<double, 3> sp{0, 0, 0};
+    const double vol = cells(b, n, sp);
+    const long L = layers(sp);
+    std::array<bool, 3> open_lo{true, true, true}, open_hi{true, true, true};
+    for (int d = 0; d < D; ++d) {
+      open_lo[d] = !(b.min[d] <= tlo[d]);  // a face on (or beyond) a tank wall is no face
+      open_hi[d] = d == 1 || !(b.max[d] >= thi[d]);
+    }
+    for (long k = 0; k < n[2]; ++k)
+      for (long j = 0; j < n[1]; ++j)
+        for (long i = 0; i < n[0]; ++i) {
+          const long idx[3] = {i, j, k};
+          bool band = false, inside = true;
+          VecD<D> p;
+          for (int d = 0; d < D; ++d) {
+            band = band || (open_lo[d] && idx[d] < L) || (open_hi[d] && idx[d] >= n[d] - L);
+            p[d] = b.min[d] + (static_cast<double>(idx[d]) + 0.5) * sp[d];
+            inside = inside && p[d] > tlo[d] && (d == 1 || p[d] < thi[d]);
+          }
+          if (band && inside) emit(p, vol, static_cast<std::uint32_t>(o + 1));
+        }
+  }
+}
+
 // Placement and weight of the single boundary layer (Akinci 2012 eq. 4 volumes times beta, layer
 // `offset` behind each wall face), solved on a flat wall for the initial lattice (first fluid row
 // dx/2 from the face) so that the wall row is at rest at rest density:
@@ -384,8 +462,12 @@ ParticleEstimate estimate_d(const Config& c) {
   ParticleEstimate e;
   generate_fluid<D>(c, [&](const VecD<D>&, const Box&) { ++e.fluid; });
   const double support = 2.0 * c.smoothing_ratio * c.spacing;
-  generate_boundary<D>(c, support, wall_layer<D>(c).offset,
-                       [&](const VecD<D>&, const Side&) { ++e.boundary; });
+  if (c.wall_model == WallModel::kAdamiLattice)
+    generate_wall_lattice<D>(c, support,
+                             [&](const VecD<D>&, double, std::uint32_t) { ++e.boundary; });
+  else
+    generate_boundary<D>(c, support, wall_layer<D>(c).offset,
+                         [&](const VecD<D>&, const Side&) { ++e.boundary; });
   const double cell = grid_cell<D>(c);
   double cells = 1.0;
   for (int d = 0; d < D; ++d)
@@ -479,21 +561,53 @@ Solver<D>::Solver(const Config& config)
   bbeg_.resize(n);
   bcnt_.resize(n);
 
-  // boundary samples in cell order, Akinci 2012 eq. 4 volumes
+  // boundary samples in cell order
   std::vector<Vec> raw;
+  std::vector<double> raw_vol;
+  std::vector<std::uint32_t> raw_body;
   raw.reserve(est.boundary);
-  const WallLayer layer = wall_layer<D>(cfg_);
-  generate_boundary<D>(cfg_, support, layer.offset,
-                       [&](const Vec& p, const Side&) { raw.push_back(p); });
+  const bool lattice = cfg_.wall_model == WallModel::kAdamiLattice;
+  const WallLayer layer = lattice ? WallLayer{} : wall_layer<D>(cfg_);
+  if (lattice) {
+    raw_vol.reserve(est.boundary);
+    raw_body.reserve(est.boundary);
+    generate_wall_lattice<D>(cfg_, support, [&](const Vec& p, double vol, std::uint32_t body) {
+      raw.push_back(p);
+      raw_vol.push_back(vol);
+      raw_body.push_back(body);
+    });
+  } else {
+    generate_boundary<D>(cfg_, support, layer.offset,
+                         [&](const Vec& p, const Side&) { raw.push_back(p); });
+  }
   bgrid_.build(raw.data(), raw.size());
   bx_.resize(raw.size());
-  for (std::size_t k = 0; k < raw.size(); ++k) bx_[k] = raw[bgrid_.order()[k]];
+  std::vector<double> bvol(lattice ? raw.size() : 0);
+  std::vector<std::uint32_t> bbody(lattice ? raw.size() : 0);
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    const std::uint32_t o = bgrid_.order()[k];
+    bx_[k] = raw[o];
+    if (lattice) bvol[k] = raw_vol[o], bbody[k] = raw_body[o];
+  }
   bgrid_.set_order_identity();
   bpsi_.assign(bx_.size(), 0.0);
   dispatch([&](const auto& kernel, auto, auto, auto) {
     for_chunks(bx_.size(), [&](std::size_t, std::size_t b, std::size_t e) {
       for (std::size_t k = b; k < e; ++k) {
         const Vec xk = bx_[k];
+        if (lattice) {
+          // cell volume; where bodies overlap, shared by the number-density ratio (Akinci eq. 4)
+          double own = 0.0, other = 0.0;
+          bgrid_.for_each_range(xk, support, [&](std::uint32_t lb, std::uint32_t le) {
+            for (std::uint32_t l = lb; l < le; ++l) {
+              const double r2 = (xk - bx_[l]).squaredNorm();
+              if (r2 < support2_)
+                (bbody[l] == bbody[k] ? own : other) += bvol[l] * kernel.W(std::sqrt(r2));
+            }
+          });
+          bpsi_[k] = rho0_ * bvol[k] * (other > 0.0 ? own / (own + other) : 1.0);
+          continue;
+        }
         double sum = 0.0;
         bgrid_.for_each_range(xk, support, [&](std::uint32_t lb, std::uint32_t le) {
           for (std::uint32_t l = lb; l < le; ++l) {
@@ -505,6 +619,10 @@ Solver<D>::Solver(const Config& config)
       }
     });
   });
+  if (lattice) {
+    bpr_.assign(bx_.size(), 0.0);
+    bflag_.assign(bx_.size(), 0);
+  }
   bnd_.resize(bx_.size());
   for (std::size_t k = 0; k < bx_.size(); ++k) bnd_[k] = {bx_[k], bpsi_[k]};
   bnear_ = bgrid_.cells_near(bx_.data(), bx_.size(), support);
@@ -698,6 +816,10 @@ void Solver<D>::evaluate(const K& kernel) {
     chunk_total_s_[c] = std::chrono::duration<double>(t2 - t0).count();
   });
 
+  // lattice walls: the pressure of the wall samples near fluid
+  if (!bpr_.empty()) wall_pressure(kernel);
+  const double* const bpr = bpr_.empty() ? nullptr : bpr_.data();
+
   // pass 2: accelerations (+ density rate); a zero viscosity gives bitwise the result of none
   const double eps_h2 = 0.01 * h_ * h_, tiny = 1e-6 * h_, tiny2 = tiny * tiny;
   const double visc = visc_coef_, kappa = kappa_;
@@ -762,6 +884,7 @@ void Solver<D>::evaluate(const K& kernel) {
         const double r = std::sqrt(r2);
         const double F = kernel.grad_factor(r, 1.0 / r);
         double s = -Pi;  // Akinci 2012 eq. 10: the energy-consistent wall term (no mirror factor)
+        if (bpr) s -= bpr[bb[t]];  // lattice walls: Adami 2012 eq. 29, p_w / rho_w^2 of the sample
         if constexpr (kVisc) s += visc_b * negative_part(vi.dot(xik)) / (r2 + eps_h2);
         accb += (bk.psi * s * F) * xik;
       }
@@ -777,6 +900,56 @@ void Solver<D>::evaluate(const K& kernel) {
   }
   const double wall = std::chrono::duration<double>(clock::now() - t_begin).count();
   if (total > 0.0) neighbor_seconds_ += wall * search / total;
+}
+
+// Wall pressure of the lattice wall samples (Adami, Hu & Adams 2012, J. Comput. Phys. 231,
+// eq. 27, static walls a_w = 0): the Shepard average of the fluid pressure around the sample plus
+// the hydrostatic head to it,
+//   p_w = (sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf) / sum_f W_wf,
+// and rho_w from the inverse Tait equation (eq. 28); the force term of eq. 29 is then the symmetric
+// -sum_w rho0 V_w (p_a / rho_a^2 + p_w / rho_w^2) grad W_aw. Only the samples in some fluid
+// particle's list this step (flags set by a gather over the lists, each to the same value), each
+// a gather over the fluid grid summed in cell order: the same bits for any thread count.
+template <int D>
+template <class K>
+void Solver<D>::wall_pressure(const K& kernel) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks_.size()), [&](const auto& r) {
+    for (std::size_t c = r.begin(); c != r.end(); ++c)
+      for (std::uint32_t k : chunks_[c].boundary)
+        std::atomic_ref<std::uint8_t>(bflag_[k]).store(1, std::memory_order_relaxed);
+  });
+  bactive_.clear();
+  for (std::size_t k = 0; k < bflag_.size(); ++k)
+    if (bflag_[k]) {
+      bactive_.push_back(static_cast<std::uint32_t>(k));
+      bflag_[k] = 0;
+    }
+  const double R = 2.0 * h_, s2 = support2_, inv_B = 1.0 / B_;
+  const bool clamp = cfg_.clamp_negative_pressure;
+  for_chunks(bactive_.size(), [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t t = b; t < e; ++t) {
+      const std::uint32_t w = bactive_[t];
+      const Vec xw = bx_[w];
+      double sw = 0.0, sp = 0.0;
+      Vec sr = Vec::Zero();
+      grid_.for_each_range(xw, R, [&](std::uint32_t lb, std::uint32_t le) {
+        for (std::uint32_t l = lb; l < le; ++l) {
+          const Vec r = xw - x_[l];
+          const double r2 = r.squaredNorm();
+          if (r2 < s2) {
+            const double W = kernel.W(std::sqrt(r2));
+            sw += W;
+            sp += p_[l] * W;
+            sr += (rho_[l] * W) * r;
+          }
+        }
+      });
+      double p = sw > 0.0 ? (sp + g_.dot(sr)) / sw : 0.0;
+      if (clamp) p = std::max(p, 0.0);
+      const double rho = rho0_ * std::pow(std::max(p * inv_B + 1.0, 1e-3), 1.0 / 7.0);
+      bpr_[w] = p / (rho * rho);
+    }
+  });
 }
 
 // Continuity density rate (Monaghan 1992 eq. 3.3 with the Akinci 2012 wall term) plus the
@@ -1078,9 +1251,10 @@ std::size_t Solver<D>::memory_bytes() const {
     return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
   };
   std::size_t b = vb(x_) + vb(v_) + vb(a_) + vb(rho_) + vb(p_) + vb(pr_) + vb(drho_) + vb(id_) +
-                  vb(bx_) + vb(bpsi_) + vb(bnd_) + vb(bnear_) + vb(state_) + vb(fbeg_) + vb(fcnt_) +
-                  vb(bbeg_) + vb(bcnt_) + vb(scratch_vec_) + vb(scratch_d_) + vb(scratch_id_) +
-                  vb(chunks_) + vb(chunk_search_s_) + vb(chunk_total_s_) + grid_.memory_bytes() +
+                  vb(bx_) + vb(bpsi_) + vb(bnd_) + vb(bnear_) + vb(bpr_) + vb(bflag_) +
+                  vb(bactive_) + vb(state_) + vb(fbeg_) + vb(fcnt_) + vb(bbeg_) + vb(bcnt_) +
+                  vb(scratch_vec_) + vb(scratch_d_) + vb(scratch_id_) + vb(chunks_) +
+                  vb(chunk_search_s_) + vb(chunk_total_s_) + grid_.memory_bytes() +
                   bgrid_.memory_bytes();
   for (const ChunkLists& L : chunks_) b += vb(L.fluid) + vb(L.boundary);
   return b;

@@ -94,6 +94,8 @@ class Solver final : public Simulation {
   void evaluate(const K& kernel);
   template <class K>
   void continuity_rate(const K& kernel);
+  template <class K>
+  void wall_pressure(const K& kernel);
   void sort_by_cell(bool accelerations);
   void search_chunk(std::size_t c, std::size_t b, std::size_t e);
   void step(double dt);
@@ -120,6 +122,10 @@ class Solver final : public Simulation {
   std::vector<double> bpsi_;
   std::vector<BoundarySample> bnd_;  // bx_, bpsi_ side by side for the pair loops
   std::vector<std::uint8_t> bnear_;  // cells within the support of a boundary sample
+  // lattice walls (WallModel::kAdamiLattice) only: p_w / rho_w^2 of the samples near fluid
+  std::vector<double> bpr_;
+  std::vector<std::uint8_t> bflag_;     // in a fluid particle's list this step
+  std::vector<std::uint32_t> bactive_;  // the flagged samples, in index order
   UniformGrid<D> bgrid_;
 
   // neighbour search: grid cells of h (half the support), arrays in cell order every step
