@@ -9,6 +9,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <istream>
 #include <limits>
@@ -266,12 +268,16 @@ void generate_boundary(const Config& c, double support, double offset, F&& emit)
 
 // Wall samples of the lattice model (WallModel::kAdamiLattice): each body is cut into cells of
 // spacing s_d = extent_d / round(extent_d / dx) (dx on a box that fits the lattice) and a sample
-// sits at the centre of every cell within `layers` cells of a wall face, so the samples continue
-// the fluid lattice (first fluid row dx/2 in front of the face, wall rows dx/2, 3dx/2, ... behind
-// it) and fill the corners and edges exactly, concave (tank) and convex (obstacle) alike. The tank
-// is the shell of `layers` cells around its interior (open top: the side walls end at the top);
-// an obstacle is the band of its interior cells within `layers` cells of a face that is not on a
-// tank wall, clipped to the tank. emit(p, cell volume, body): body 0 is the tank, o + 1 obstacle o.
+// sits at the centre of every cell within L cells of a wall face, L the rows the support reaches
+// from a particle on the face (2 at h = 1.2 dx). The samples continue the fluid lattice (first
+// fluid row dx/2 in front of the face, wall rows dx/2, 3dx/2 behind it) and fill edges and corners
+// exactly, concave (tank) and convex (obstacle) alike, so each sample's volume is its cell's and a
+// fluid particle on the start lattice sums the full lattice. The tank is the shell of L cells
+// around its interior (open top; the side walls rise L cells above it, so a particle at the rim
+// still sees a whole wall); an obstacle is the band of its
+// cells within L of a face that is not on a tank wall, clipped to the tank and left out where an
+// earlier obstacle already holds it (a point inside a box is at least L from the union's surface
+// unless that box's own band holds it). emit(p, cell volume).
 template <int D, class F>
 void generate_wall_lattice(const Config& c, double support, F&& emit) {
   const double dx = c.spacing;
@@ -299,7 +305,7 @@ void generate_wall_lattice(const Config& c, double support, F&& emit) {
     std::array<long, 3> i0{0, 0, 0}, i1{0, 0, 0};
     for (int d = 0; d < D; ++d) {
       i0[d] = -L;
-      i1[d] = d == 1 ? n[d] - 1 : n[d] + L - 1;
+      i1[d] = n[d] + L - 1;
     }
     for (long k = i0[2]; k <= i1[2]; ++k)
       for (long j = i0[1]; j <= i1[1]; ++j)
@@ -308,10 +314,10 @@ void generate_wall_lattice(const Config& c, double support, F&& emit) {
           bool outside = false;
           VecD<D> p;
           for (int d = 0; d < D; ++d) {
-            outside = outside || idx[d] < 0 || idx[d] >= n[d];
+            outside = outside || idx[d] < 0 || (d != 1 && idx[d] >= n[d]);  // no lid
             p[d] = c.tank.min[d] + (static_cast<double>(idx[d]) + 0.5) * sp[d];
           }
-          if (outside) emit(p, vol, 0u);
+          if (outside) emit(p, vol);
         }
   }
   for (std::size_t o = 0; o < c.obstacles.size(); ++o) {
@@ -336,7 +342,9 @@ void generate_wall_lattice(const Config& c, double support, F&& emit) {
             p[d] = b.min[d] + (static_cast<double>(idx[d]) + 0.5) * sp[d];
             inside = inside && p[d] > tlo[d] && (d == 1 || p[d] < thi[d]);
           }
-          if (band && inside) emit(p, vol, static_cast<std::uint32_t>(o + 1));
+          for (std::size_t q = 0; q < o && band && inside; ++q)  // sampled by an earlier box
+            inside = !inside_box<D>(p, c.obstacles[q]);
+          if (band && inside) emit(p, vol);
         }
   }
 }
@@ -463,8 +471,7 @@ ParticleEstimate estimate_d(const Config& c) {
   generate_fluid<D>(c, [&](const VecD<D>&, const Box&) { ++e.fluid; });
   const double support = 2.0 * c.smoothing_ratio * c.spacing;
   if (c.wall_model == WallModel::kAdamiLattice)
-    generate_wall_lattice<D>(c, support,
-                             [&](const VecD<D>&, double, std::uint32_t) { ++e.boundary; });
+    generate_wall_lattice<D>(c, support, [&](const VecD<D>&, double) { ++e.boundary; });
   else
     generate_boundary<D>(c, support, wall_layer<D>(c).offset,
                          [&](const VecD<D>&, const Side&) { ++e.boundary; });
@@ -473,7 +480,10 @@ ParticleEstimate estimate_d(const Config& c) {
   for (int d = 0; d < D; ++d)
     cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / cell);
   e.bytes = e.fluid * fluid_bytes<D>(c) +
-            e.boundary * (2 * sizeof(VecD<D>) + 2 * sizeof(double) + 2 * sizeof(std::uint32_t)) +
+            e.boundary * (2 * sizeof(VecD<D>) + 2 * sizeof(double) + 2 * sizeof(std::uint32_t) +
+                          (c.wall_model == WallModel::kAdamiLattice
+                               ? sizeof(double) + 1 + sizeof(std::uint32_t)  // p_w, flag, active
+                               : 0)) +
             static_cast<std::size_t>(cells) * (4 * sizeof(std::uint32_t) + 1);
   return e;
 }
@@ -564,17 +574,14 @@ Solver<D>::Solver(const Config& config)
   // boundary samples in cell order
   std::vector<Vec> raw;
   std::vector<double> raw_vol;
-  std::vector<std::uint32_t> raw_body;
   raw.reserve(est.boundary);
   const bool lattice = cfg_.wall_model == WallModel::kAdamiLattice;
   const WallLayer layer = lattice ? WallLayer{} : wall_layer<D>(cfg_);
   if (lattice) {
     raw_vol.reserve(est.boundary);
-    raw_body.reserve(est.boundary);
-    generate_wall_lattice<D>(cfg_, support, [&](const Vec& p, double vol, std::uint32_t body) {
+    generate_wall_lattice<D>(cfg_, support, [&](const Vec& p, double vol) {
       raw.push_back(p);
       raw_vol.push_back(vol);
-      raw_body.push_back(body);
     });
   } else {
     generate_boundary<D>(cfg_, support, layer.offset,
@@ -583,11 +590,10 @@ Solver<D>::Solver(const Config& config)
   bgrid_.build(raw.data(), raw.size());
   bx_.resize(raw.size());
   std::vector<double> bvol(lattice ? raw.size() : 0);
-  std::vector<std::uint32_t> bbody(lattice ? raw.size() : 0);
   for (std::size_t k = 0; k < raw.size(); ++k) {
     const std::uint32_t o = bgrid_.order()[k];
     bx_[k] = raw[o];
-    if (lattice) bvol[k] = raw_vol[o], bbody[k] = raw_body[o];
+    if (lattice) bvol[k] = raw_vol[o];
   }
   bgrid_.set_order_identity();
   bpsi_.assign(bx_.size(), 0.0);
@@ -596,16 +602,7 @@ Solver<D>::Solver(const Config& config)
       for (std::size_t k = b; k < e; ++k) {
         const Vec xk = bx_[k];
         if (lattice) {
-          // cell volume; where bodies overlap, shared by the number-density ratio (Akinci eq. 4)
-          double own = 0.0, other = 0.0;
-          bgrid_.for_each_range(xk, support, [&](std::uint32_t lb, std::uint32_t le) {
-            for (std::uint32_t l = lb; l < le; ++l) {
-              const double r2 = (xk - bx_[l]).squaredNorm();
-              if (r2 < support2_)
-                (bbody[l] == bbody[k] ? own : other) += bvol[l] * kernel.W(std::sqrt(r2));
-            }
-          });
-          bpsi_[k] = rho0_ * bvol[k] * (other > 0.0 ? own / (own + other) : 1.0);
+          bpsi_[k] = rho0_ * bvol[k];  // the cell volume
           continue;
         }
         double sum = 0.0;
@@ -823,6 +820,7 @@ void Solver<D>::evaluate(const K& kernel) {
   // pass 2: accelerations (+ density rate); a zero viscosity gives bitwise the result of none
   const double eps_h2 = 0.01 * h_ * h_, tiny = 1e-6 * h_, tiny2 = tiny * tiny;
   const double visc = visc_coef_, kappa = kappa_;
+  const double core = kCoreStrength * c_ * c_ / dx_, inv_core = 1.0 / (kCoreRadius * dx_);
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     const auto t0 = clock::now();
     const ChunkLists& L = chunks_[c];
@@ -884,7 +882,13 @@ void Solver<D>::evaluate(const K& kernel) {
         const double r = std::sqrt(r2);
         const double F = kernel.grad_factor(r, 1.0 / r);
         double s = -Pi;  // Akinci 2012 eq. 10: the energy-consistent wall term (no mirror factor)
-        if (bpr) s -= bpr[bb[t]];  // lattice walls: Adami 2012 eq. 29, p_w / rho_w^2 of the sample
+        if (bpr) {
+          // lattice walls: Adami 2012 eq. 29 with p_w / rho_w^2 of the sample, and the core
+          // repulsion of a particle pushed into the first wall row (see wall_pressure)
+          s -= bpr[bb[t]];
+          const double q = positive_part(1.0 - r * inv_core);
+          accb += (core * q * q / r) * xik;
+        }
         if constexpr (kVisc) s += visc_b * negative_part(vi.dot(xik)) / (r2 + eps_h2);
         accb += (bk.psi * s * F) * xik;
       }
@@ -907,7 +911,15 @@ void Solver<D>::evaluate(const K& kernel) {
 // the hydrostatic head to it,
 //   p_w = (sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf) / sum_f W_wf,
 // and rho_w from the inverse Tait equation (eq. 28); the force term of eq. 29 is then the symmetric
-// -sum_w rho0 V_w (p_a / rho_a^2 + p_w / rho_w^2) grad W_aw. Only the samples in some fluid
+// -sum_w rho0 V_w (p_a / rho_a^2 + p_w / rho_w^2) grad W_aw. The lattice leaves the face itself
+// unguarded: a particle in the hollow between the first wall row's samples on the face is 0.87 dx
+// from the four nearest in 3D (0.71 dx in 2D), closer than a lattice neighbour but not by much, so
+// a stagnating or grazing flow touched faces and convex corners (10 put-backs in the 2 m column,
+// 52 at the box on the floor). A core repulsion of each sample closer than r_c = 0.9 dx,
+//   a_a += 0.5 (c^2 / dx) (1 - r / r_c)^2 x_aw / r,
+// guards it (a repulsive boundary force in the manner of Monaghan & Kajtar 2009, CPC 180, here
+// only a backstop: the start lattice keeps dx, so a fluid at rest never feels it); it is the force
+// of a static potential, conservative like the rest of the wall. Only the samples in some fluid
 // particle's list this step (flags set by a gather over the lists, each to the same value), each
 // a gather over the fluid grid summed in cell order: the same bits for any thread count.
 template <int D>

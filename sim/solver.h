@@ -69,6 +69,9 @@ class Solver final : public Simulation {
   const std::vector<double>& densities() const { return rho_; }
   // Continuity only: d rho/dt of the last step (after construction: of the state at rest).
   const std::vector<double>& density_rates() const { return drho_; }
+  // Boundary samples (static, cell order) and their psi = rho0 V_b.
+  const std::vector<Vec>& boundary_positions() const { return bx_; }
+  const std::vector<double>& boundary_psi() const { return bpsi_; }
   // Mean number of fluid + boundary neighbours per fluid particle at the last search.
   double mean_neighbors() const;
 
@@ -144,6 +147,8 @@ class Solver final : public Simulation {
   std::size_t clamped_in_step_ = 0;
   static constexpr double kDelta = 0.1;          // delta-SPH diffusion coefficient (Molteni 2009)
   static constexpr double kDensityLimit = 10.0;  // a density above this x rho0 stops the run
+  // lattice walls: core repulsion within kCoreRadius dx of a sample, kCoreStrength c^2 / dx
+  static constexpr double kCoreRadius = 0.9, kCoreStrength = 0.5;
   double neighbor_seconds_ = 0.0;
 };
 

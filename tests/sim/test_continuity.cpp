@@ -20,11 +20,13 @@ Config continuity(Config c) {
   return c;
 }
 
-TEST(Continuity, DamBreak2DRunsToT3AndItsFrontMatchesMartinMoyce) {
+void dam_break_to_t3(WallModel walls) {
   const auto data =
       test::read_tz_csv(std::string(WCSPH_TEST_DATA_DIR) + "/martin_moyce_1952_square_front.csv");
   ASSERT_GE(data.size(), 15u);
-  auto sim = Simulation::create(continuity(test::dam_break_2d(40)));
+  Config c = continuity(test::dam_break_2d(40));
+  c.wall_model = walls;
+  auto sim = Simulation::create(c);
   test::FrontFit fit;
   ASSERT_NO_THROW(fit = test::martin_moyce_fit(*sim, data));
   FrameStats st;
@@ -35,6 +37,14 @@ TEST(Continuity, DamBreak2DRunsToT3AndItsFrontMatchesMartinMoyce) {
   EXPECT_LE(fit.rms, 0.10);
   // sound factor 10: ~1 % compression by design; without the diffusion the noise reaches 50 %
   EXPECT_LT(std::max(fit.max_density_error, st.max_density_error), 0.05);
+}
+
+TEST(Continuity, DamBreak2DRunsToT3AndItsFrontMatchesMartinMoyce) {
+  dam_break_to_t3(Config{}.wall_model);
+}
+
+TEST(Continuity, DamBreak2DWithLatticeWallsMatchesMartinMoyce) {
+  dam_break_to_t3(WallModel::kAdamiLattice);
 }
 
 void check_hydrostatic(const Config& cfg) {

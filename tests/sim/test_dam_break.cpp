@@ -22,6 +22,21 @@ TEST(DamBreak2D, FrontMatchesMartinMoyce) {
   EXPECT_LE(fit.rms, 0.10);
 }
 
+// The same with the lattice walls (WallModel::kAdamiLattice: the fluid lattice continued into the
+// walls, Adami 2012 wall pressure).
+TEST(DamBreak2D, FrontMatchesMartinMoyceWithLatticeWalls) {
+  const auto data =
+      test::read_tz_csv(std::string(WCSPH_TEST_DATA_DIR) + "/martin_moyce_1952_square_front.csv");
+  ASSERT_GE(data.size(), 15u);
+  Config c = test::dam_break_2d(40);
+  c.wall_model = WallModel::kAdamiLattice;
+  auto sim = Simulation::create(c);
+  const test::FrontFit fit = test::martin_moyce_fit(*sim, data);
+  ASSERT_GE(fit.points, 15);
+  EXPECT_EQ(fit.clamped, 0u);
+  EXPECT_LE(fit.rms, 0.10);
+}
+
 // The front data reader (shared with `wcsph study`): comments and the header are skipped; a
 // malformed row, a Z <= 0 or no row at all is an error naming the source.
 TEST(DamBreak2D, FrontDataReaderIsStrict) {

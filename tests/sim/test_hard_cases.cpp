@@ -149,8 +149,9 @@ TEST(HardCases, ParticlePushedOutIsCountedAndPutBack) {
 // 6 m/s): no particle ends a step through a wall or inside the obstacle, everything stays finite,
 // and the mechanical energy (kinetic + potential) never exceeds its initial value by more than 1 %.
 // Returns the number of particles the solver had to put back.
-std::size_t slam_tall_column() {
+std::size_t slam_tall_column(WallModel walls = Config{}.wall_model) {
   Config c;
+  c.wall_model = walls;
   c.dimension = 2;
   c.spacing = 0.04;
   c.tank = test::box2(0.0, 0.0, 3.0, 6.0);  // walls high enough that no splash goes over
@@ -194,12 +195,19 @@ TEST(HardCases, TallColumnNeedsNoPutBack) {
   EXPECT_EQ(slam_tall_column(), 0u);
 }
 
+// The same with the lattice walls (WallModel::kAdamiLattice): 10 put-backs at the floor, the far
+// wall and the box's top corner without the core repulsion of the first wall row, 0 with it.
+TEST(HardCases, TallColumnNeedsNoPutBackWithLatticeWalls) {
+  EXPECT_EQ(slam_tall_column(WallModel::kAdamiLattice), 0u);
+}
+
 // A 3D dam break into a box standing on the floor (dx = 0.025 m, up to ~1.7 m/s): the walls hold
 // by themselves, no particle needs putting back and none ends inside the box. Before the box's
 // floor-side faces were left open and its face layers carried down to the floor's layer, fluid
 // crept under the face layer near the floor (74 put-backs; 16 with the edge twins alone).
-TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBack) {
+void obstacle_on_the_floor(WallModel walls) {
   Config c;
+  c.wall_model = walls;
   c.dimension = 3;
   c.spacing = 0.025;
   c.tank = test::box3(0, 0, 0, 1.0, 1.2, 0.3);  // high enough that no splash goes over
@@ -224,6 +232,16 @@ TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBack) {
   }
   EXPECT_GT(past, 100u);  // the surge went over and around the box
   EXPECT_EQ(put_back, 0u);
+}
+
+TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBack) {
+  obstacle_on_the_floor(Config{}.wall_model);
+}
+
+// With the lattice walls: 52 put-backs on the box's front face (stagnating flow in the hollows of
+// its first wall row) without the core repulsion, 0 with it.
+TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBackWithLatticeWalls) {
+  obstacle_on_the_floor(WallModel::kAdamiLattice);
 }
 
 // Still water held for 5 s: at rest, the centre of mass stays put, density within 1 % for every

@@ -45,8 +45,18 @@ TEST(Hydrostatic, Tank3DCoarseSettlesAtRestInsideTheTank) {
   check_hydrostatic(test::hydrostatic_3d(), 2.0, false);
 }
 
-TEST(Hydrostatic, DISABLED_Tank3DCoarsePressureIsHydrostatic) {
-  check_hydrostatic(test::hydrostatic_3d(), 2.0, true);
+// The coarse tank with the lattice walls (WallModel::kAdamiLattice), the 5 % of issue 3.
+TEST(Hydrostatic, Tank3DCoarsePressureIsHydrostaticWithLatticeWalls) {
+  Config c = test::hydrostatic_3d();
+  c.wall_model = WallModel::kAdamiLattice;
+  check_hydrostatic(c, 2.0, true);
+}
+
+// And the 2D tank with them (3.2 % with the single layer).
+TEST(Hydrostatic, Tank2DSettlesToHydrostaticPressureWithLatticeWalls) {
+  Config c = test::hydrostatic_2d();
+  c.wall_model = WallModel::kAdamiLattice;
+  check_hydrostatic(c, 2.0, true);
 }
 
 }  // namespace
