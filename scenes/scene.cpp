@@ -314,6 +314,9 @@ const std::vector<std::pair<std::string, sim::DensityMethod>> kDensity = {
     {"summation", sim::DensityMethod::kSummation}, {"continuity", sim::DensityMethod::kContinuity}};
 const std::vector<std::pair<std::string, sim::KernelType>> kKernel = {
     {"cubic_spline", sim::KernelType::kCubicSpline}, {"wendland_c2", sim::KernelType::kWendlandC2}};
+const std::vector<std::pair<std::string, sim::WallModel>> kWallModel = {
+    {"akinci_layer", sim::WallModel::kAkinciLayer},
+    {"adami_lattice", sim::WallModel::kAdamiLattice}};
 const std::vector<std::pair<std::string, sim::Integrator>> kIntegrator = {
     {"leapfrog", sim::Integrator::kLeapfrog},
     {"symplectic_euler", sim::Integrator::kSymplecticEuler}};
@@ -432,6 +435,7 @@ Scene parse_scene(const json& document, const std::string& file, const std::stri
     c.density = s.choice("density", c.density, kDensity);
     c.kernel = s.choice("kernel", c.kernel, kKernel);
     c.integrator = s.choice("integrator", c.integrator, kIntegrator);
+    c.wall_model = s.choice("wall_model", c.wall_model, kWallModel);
     c.smoothing_ratio = s.number("smoothing_ratio", c.smoothing_ratio, 0.5, 3.0);
     c.sound_factor = s.number("sound_factor", c.sound_factor, 0.0, 1000.0, true);
     c.speed_of_sound = s.optional_number("speed_of_sound", 0.0, 1e5, true);
@@ -575,6 +579,7 @@ json to_json(const Scene& s) {
   j["solver"] = {{"density", enum_name(c.density, kDensity)},
                  {"kernel", enum_name(c.kernel, kKernel)},
                  {"integrator", enum_name(c.integrator, kIntegrator)},
+                 {"wall_model", enum_name(c.wall_model, kWallModel)},
                  {"smoothing_ratio", c.smoothing_ratio},
                  {"sound_factor", c.sound_factor},
                  {"speed_of_sound", c.speed_of_sound ? json(*c.speed_of_sound) : json(nullptr)},

@@ -7,8 +7,12 @@
 //     boundary volume eq. 4 psi_b = rho0 / sum_k W_bk, density eq. 6, pressure force eq. 10
 //     -psi_b (p_a/rho_a^2) grad W_ab: exactly -dE/dx_a of the internal energy with the wall term in
 //     the density sum, so the step is conservative and damping settles any state (a mirrored
-//     factor 2, or an extrapolated wall pressure (Adami 2012), is not, and pumps energy into a
-//     tank at rest); friction as eq. 11-13.
+//     factor 2, or a per-pair extrapolated head, is not, and pumps energy into a tank at rest);
+//     friction as eq. 11-13. (WallModel::kAkinciLayer)
+//   Lattice walls (WallModel::kAdamiLattice): the fluid lattice continued into the walls (cell
+//     volumes, every fluid row sums the full lattice), the wall pressure of Adami, Hu & Adams 2012
+//     (J. Comput. Phys. 231) eq. 27 from a gather pass over the samples near fluid, the symmetric
+//     force eq. 29, and a core repulsion within 0.9 dx of a sample (see wall_pressure).
 //   Continuity density: Monaghan 1992 eq. 3.3 d rho_a/dt = sum_b m_b v_ab . grad W_ab, with the
 //     delta-SPH density diffusion (Molteni & Colagrossi 2009, CPC 180, eq. 9; delta = 0.1) less its
 //     hydrostatic part (Fourtakas et al. 2019, Comput. Fluids 190, eq. 18); no diffusion across

@@ -18,8 +18,9 @@ using namespace wcsph::sim;
 enum Effects { kNone = 0, kViscosity = 1, kSurfaceTension = 2, kBoth = 3 };
 
 // 3D dam break: a cube of water (side 0.4 m) against the back wall of a 1.2 x 0.6 x 0.4 m tank.
-Config dam_break_3d(double dx, int effects) {
+Config dam_break_3d(double dx, int effects, WallModel walls) {
   Config c;
+  c.wall_model = walls;
   c.dimension = 3;
   c.spacing = dx;
   c.tank.min = {0, 0, 0};
@@ -33,12 +34,12 @@ Config dam_break_3d(double dx, int effects) {
   return c;
 }
 
-void BM_DamBreak3D(benchmark::State& state) {
+void run_dam_break_3d(benchmark::State& state, WallModel walls) {
   const int threads = static_cast<int>(state.range(1));
   const int effects = static_cast<int>(state.range(2));
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
   const double dx = 0.4 / std::cbrt(static_cast<double>(state.range(0)));
-  auto sim = Simulation::create(dam_break_3d(dx, effects));
+  auto sim = Simulation::create(dam_break_3d(dx, effects, walls));
   // past the first instant, so the column is moving
   FrameStats st;
   sim->advance_to(0.01, st);
@@ -52,6 +53,7 @@ void BM_DamBreak3D(benchmark::State& state) {
   }
   const double n = static_cast<double>(sim->fluid_count());
   state.counters["fluid"] = n;
+  state.counters["boundary"] = static_cast<double>(sim->boundary_count());
   state.counters["particle_steps/s"] = n * steps / sim_s;
   state.counters["Mps"] = n * steps / sim_s * 1e-6;
   state.counters["neighbour_share"] = nb_s / sim_s;
@@ -59,6 +61,14 @@ void BM_DamBreak3D(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["threads"] = threads;
   state.counters["bytes/particle"] = sim->memory_bytes() / n;
+}
+
+void BM_DamBreak3D(benchmark::State& state) {
+  run_dam_break_3d(state, Config{}.wall_model);
+}
+// the same with the lattice walls (WallModel::kAdamiLattice): wall samples and their pressure pass
+void BM_DamBreak3DLatticeWalls(benchmark::State& state) {
+  run_dam_break_3d(state, WallModel::kAdamiLattice);
 }
 
 // args: target fluid particles, threads, effects
@@ -71,6 +81,12 @@ BENCHMARK(BM_DamBreak3D)
     ->Args({50000, 2, kNone})
     ->Args({50000, 2, kSurfaceTension})
     ->Args({50000, 2, kBoth})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_DamBreak3DLatticeWalls)
+    ->ArgNames({"n", "threads", "effects"})
+    ->Args({50000, 1, kViscosity})
+    ->Args({50000, 2, kViscosity})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -37,6 +37,7 @@ TEST(ShippedScenes, DamBreak2dIsTheValidatedMartinMoyceColumn) {
   EXPECT_EQ(got.density, want.density);
   EXPECT_EQ(got.kernel, want.kernel);
   EXPECT_EQ(got.integrator, want.integrator);
+  EXPECT_EQ(got.wall_model, want.wall_model);
   EXPECT_EQ(got.smoothing_ratio, want.smoothing_ratio);
   EXPECT_EQ(got.sound_factor, want.sound_factor);
   EXPECT_EQ(got.speed_of_sound.has_value(), want.speed_of_sound.has_value());

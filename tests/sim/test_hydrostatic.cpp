@@ -1,21 +1,26 @@
 // Still water in a tank (Becker & Teschner 2007 eq. 6 Tait EOS, Akinci 2012 walls): after 2 s the
 // water is at rest and no particle left the tank; the pressure should follow rho0 g (H - y).
-// 2D (H/dx = 40, alpha = 0.3): mean pressure error 3.2 % of rho0 g H, max speed 0.3 %.
-// KNOWN GAP (issue 3): the coarse 3D tank (H/dx = 10) settles with a mean error of 9.2 % (signed
-// +3.8 %; 5.9 % at H/dx = 20); its pressure assertion is the DISABLED_ test below; the tolerance
-// stays. Where it comes from (measured): with c = 10 sqrt(2 g H) a density error d costs 200 d of
-// rho0 g H. The layer (1.1 dx behind the face) reaches only the wall row: the second row is 2.6 dx
-// from it (support 2.4 dx), so it lacks the row that would lie 2 dx below it: -0.34 % density
-// (-0.66 rho0 g H) on the start lattice, and a push ~2 p / (rho dx) x 0.03 (~g/2 at H/dx = 10), so
-// it leans on the wall row, which ends 17-30 % of rho0 g H high; the floor rows carry 44 % of the
-// error. (Also: the Akinci term uses p_a, no hydrostatic head; 3D edges / corners start +3.3 % /
-// +8.8 % dense; the top row starts 21 % light and sinks.) Tried, not kept: the head term
-// p_k = p_a + rho g . (x_k - x_a) calibrated on the lattice, 4.9 %, but its part along a side wall
-// is not conservative (the tank never rests: max speed spikes to 3 % of sqrt(2 g H)); its normal
-// part alone, 7.5 %; edge / corner volumes refined on the lattice (start error 3.3 % -> 0.2 %),
-// no gain after settling. A second layer that reaches the second row has no energy-consistent
-// solution (one weight for density and force, both rows matched): 0.3 dx behind the face it needs
-// force / density weights 3 : 1; that (not conservative) gave 3.9 % as a quick hack.
+// 2D (H/dx = 40, alpha = 0.3), single Akinci layer: mean pressure error 3.2 % of rho0 g H, max
+// speed 0.3 %.
+// Single Akinci layer (the default, WallModel::kAkinciLayer): the coarse 3D tank (H/dx = 10)
+// settles with a mean error of 9.2 % (signed +3.8 %; 5.9 % at H/dx = 20), so its pressure is only
+// asserted with the lattice walls below. Where it comes from (measured): with c = 10 sqrt(2 g H) a
+// density error d costs 200 d of rho0 g H. The layer (1.1 dx behind the face) reaches only the wall
+// row: the second row is 2.6 dx from it (support 2.4 dx), so it lacks the row that would lie 2 dx
+// below it (on a flat floor at rest the second row sums 0.22 % short of the full lattice,
+// test_walls.cpp), and a push ~2 p / (rho dx) x 0.03 (~g/2 at H/dx = 10), so it leans on the wall
+// row, which ends 17-30 % of rho0 g H high; the floor rows carry 44 % of the error. Tried on that
+// layer, not kept: the head term p_k = p_a + rho g . (x_k - x_a) per pair, 4.9 %, but its part
+// along a side wall is not conservative (max speed spikes to 3 % of sqrt(2 g H)); edge / corner
+// volumes refined on the lattice, no gain; a second layer with unequal force / density weights
+// (not conservative), 3.9 %.
+// Lattice walls (WallModel::kAdamiLattice, "solver.wall_model": "adami_lattice"): the fluid
+// lattice continued 2 rows into every wall (each sample its cell's volume, so every fluid row sums
+// the full lattice) and the Adami, Hu & Adams 2012 wall pressure (Shepard average of the fluid
+// pressure plus the hydrostatic head) in the symmetric force. Measured after 2 s: 3D coarse 3.5 %
+// (summation; 0.38 % with the continuity density, 3.3 % with the single layer), 2D 0.57 %
+// (continuity 0.34 %), Wendland C2 3D 4.6 % (single layer 9.4 %), max speed 0.25 % of
+// sqrt(2 g H), no particle put back.
 #include <gtest/gtest.h>
 
 #include <cmath>
