@@ -167,6 +167,19 @@ TEST(LatticeWalls, CellVolumesOnTheLatticeAndSharedWhereBoxesOverlap) {
   EXPECT_EQ(shifted.boundary_count(), shell + 3 * 3 * 4 + 2 * 3 * 4);
 }
 
+// estimate() counts the lattice samples without building them, 2D and 3D, boxes included.
+TEST(LatticeWalls, EstimateCountsTheSamples) {
+  for (int dim : {2, 3}) {
+    const Config c = lattice_tank(dim, KernelType::kCubicSpline, WallModel::kAdamiLattice);
+    const ParticleEstimate e = estimate(c);
+    auto sim = Simulation::create(c);
+    EXPECT_EQ(e.fluid, sim->fluid_count());
+    EXPECT_EQ(e.boundary, sim->boundary_count());
+    EXPECT_GT(e.bytes, sim->memory_bytes() / 2);
+    EXPECT_LT(e.bytes, sim->memory_bytes() * 2);
+  }
+}
+
 // The wall pressure pass is a gather with fixed sums: any thread count, the same bits; a resumed
 // run continues bit for bit (the wall pressures are recomputed from the state each step).
 TEST(LatticeWalls, ThreadCountAndResumeGiveTheSameBits) {
