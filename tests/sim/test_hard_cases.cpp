@@ -246,8 +246,9 @@ TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBackWithLatticeWalls) {
 
 // Still water held for 5 s: at rest, the centre of mass stays put, density within 1 % for every
 // particle below the top two layers (the surface rows are short of neighbours in the summation).
-TEST(HardCases, HydrostaticTankHeldForFiveSeconds) {
-  const Config c = test::hydrostatic_2d(0.1, 0.005);
+void hold_tank_five_seconds(WallModel walls) {
+  Config c = test::hydrostatic_2d(0.1, 0.005);
+  c.wall_model = walls;
   auto sim = Simulation::create(c);
   auto com = [](const Snapshot& s) {
     double cx = 0.0, cy = 0.0;
@@ -274,6 +275,15 @@ TEST(HardCases, HydrostaticTankHeldForFiveSeconds) {
               (c1.second - c0.second) / c.spacing);
   EXPECT_LT(st.max_speed, 0.01 * vref);
   EXPECT_LT(std::hypot(c1.first - c0.first, c1.second - c0.second), 0.1 * c.spacing);
+}
+
+TEST(HardCases, HydrostaticTankHeldForFiveSeconds) {
+  hold_tank_five_seconds(Config{}.wall_model);
+}
+
+// The lattice walls' wall pressure follows the fluid (Adami 2012): no energy pumped into the tank.
+TEST(HardCases, HydrostaticTankHeldForFiveSecondsWithLatticeWalls) {
+  hold_tank_five_seconds(WallModel::kAdamiLattice);
 }
 
 }  // namespace
