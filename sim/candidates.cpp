@@ -12,6 +12,7 @@ template <int D, bool kD2>
 std::size_t portable(const std::array<const double*, D>& coords, const double* p,
                      const IndexRange* ranges, std::size_t nranges, double s2, std::uint32_t self,
                      std::uint32_t* dst, double* d2out, std::size_t cnt) {
+  const std::size_t cnt0 = cnt;
   for (std::size_t r = 0; r < nranges; ++r) {
     const std::uint32_t b = ranges[r].begin, e = ranges[r].end;
     for (std::uint32_t k = b; k < e; ++k) {
@@ -22,7 +23,7 @@ std::size_t portable(const std::array<const double*, D>& coords, const double* p
         d2 += dz * dz;
       }
       dst[cnt] = k;
-      if constexpr (kD2) d2out[cnt] = d2;
+      if constexpr (kD2) d2out[cnt - cnt0] = d2;
       cnt += static_cast<std::size_t>((d2 < s2) & (k != self));
     }
   }
@@ -34,6 +35,7 @@ template <int D, bool kD2>
 std::size_t avx512(const std::array<const double*, D>& coords, const double* p,
                    const IndexRange* ranges, std::size_t nranges, double s2, std::uint32_t self,
                    std::uint32_t* dst, double* d2out, std::size_t cnt) {
+  const std::size_t cnt0 = cnt;
   const __m512d px = _mm512_set1_pd(p[0]), py = _mm512_set1_pd(p[1]);
   const __m512d pz = _mm512_set1_pd(D == 3 ? p[2] : 0.0);
   const __m512d lim = _mm512_set1_pd(s2);
@@ -61,7 +63,7 @@ std::size_t avx512(const std::array<const double*, D>& coords, const double* p,
       // compaction in a register, then a full store (a compress-store to memory is slow on Zen 4)
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + cnt),
                           _mm256_maskz_compress_epi32(hit, idx));
-      if constexpr (kD2) _mm512_storeu_pd(d2out + cnt, _mm512_maskz_compress_pd(hit, d2));
+      if constexpr (kD2) _mm512_storeu_pd(d2out + (cnt - cnt0), _mm512_maskz_compress_pd(hit, d2));
       cnt += static_cast<std::size_t>(__builtin_popcount(hit));
     }
   }

@@ -16,9 +16,10 @@ struct IndexRange {
 };
 
 // Appends to dst[cnt...] every k of the ranges with |p - x_k|^2 < s2 and k != self, ranges in
-// order, and (if d2 is not null) |p - x_k|^2 to d2[cnt...]; returns the new count. coords[d][k]
-// is coordinate d of particle k. dst and d2 must have room for cnt + (candidates in the ranges) +
-// kSelectSlack entries (the vector loop stores whole blocks).
+// order, and (if d2 is not null) their |p - x_k|^2 to d2[0...]; returns the new count.
+// coords[d][k] is coordinate d of particle k. dst must have room for cnt + (candidates in the
+// ranges) + kSelectSlack entries, d2 for the candidates + kSelectSlack (the vector loop stores
+// whole blocks).
 inline constexpr std::size_t kSelectSlack = 8;
 
 template <int D>

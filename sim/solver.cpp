@@ -6,8 +6,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <istream>
 #include <limits>
@@ -24,7 +27,9 @@
 namespace wcsph::sim {
 namespace {
 
-constexpr std::size_t kChunk = 256;   // fixed work unit: results never depend on threads
+constexpr std::size_t kChunk = 256;       // fixed work unit: results never depend on threads
+constexpr std::size_t kSearchBlock = 32;  // particles searched before their densities
+static_assert(kChunk % kSearchBlock == 0);
 constexpr std::uint32_t kBlock = 32;  // neighbours per block of the pair loops
 constexpr std::uint32_t kLanes = 8;   // partial sums of the pair loops (one AVX-512 register)
 static_assert(kBlock % kLanes == 0);
@@ -271,6 +276,89 @@ void generate_boundary(const Config& c, double support, double offset, F&& emit)
   }
 }
 
+// Wall samples of the lattice model (WallModel::kAdamiLattice): each body is cut into cells of
+// spacing s_d = extent_d / round(extent_d / dx) (dx on a box that fits the lattice) and a sample
+// sits at the centre of every cell within L cells of a wall face, L the rows the support reaches
+// from a particle on the face (2 at h = 1.2 dx). The samples continue the fluid lattice (first
+// fluid row dx/2 in front of the face, wall rows dx/2, 3dx/2 behind it) and fill edges and corners
+// exactly, concave (tank) and convex (obstacle) alike, so each sample's volume is its cell's and a
+// fluid particle on the start lattice sums the full lattice. The tank is the shell of L cells
+// around its interior (open top; the side walls rise L cells above it, so a particle at the rim
+// still sees a whole wall); an obstacle is the band of its
+// cells within L of a face that is not on a tank wall, clipped to the tank and left out where an
+// earlier obstacle already holds it (a point inside a box is at least L from the union's surface
+// unless that box's own band holds it). emit(p, cell volume).
+template <int D, class F>
+void generate_wall_lattice(const Config& c, double support, F&& emit) {
+  const double dx = c.spacing;
+  const VecD<D> tlo = to_vec<D>(c.tank.min), thi = to_vec<D>(c.tank.max);
+  auto cells = [&](const Box& b, std::array<long, 3>& n, std::array<double, 3>& sp) {
+    double vol = 1.0;
+    for (int d = 0; d < D; ++d) {
+      n[d] = std::max(1L, std::lround((b.max[d] - b.min[d]) / dx));
+      sp[d] = (b.max[d] - b.min[d]) / static_cast<double>(n[d]);
+      vol *= sp[d];
+    }
+    return vol;
+  };
+  // rows (l + 1/2) s behind the face for l < L: all the support reaches from the face
+  auto layers = [&](const std::array<double, 3>& sp) {
+    double smin = sp[0];
+    for (int d = 1; d < D; ++d) smin = std::min(smin, sp[d]);
+    return std::clamp(static_cast<long>(std::ceil(support / smin - 0.5 - 1e-9)), 1L, 64L);
+  };
+  {
+    std::array<long, 3> n{1, 1, 1};
+    std::array<double, 3> sp{0, 0, 0};
+    const double vol = cells(c.tank, n, sp);
+    const long L = layers(sp);
+    std::array<long, 3> i0{0, 0, 0}, i1{0, 0, 0};
+    for (int d = 0; d < D; ++d) {
+      i0[d] = -L;
+      i1[d] = n[d] + L - 1;
+    }
+    for (long k = i0[2]; k <= i1[2]; ++k)
+      for (long j = i0[1]; j <= i1[1]; ++j)
+        for (long i = i0[0]; i <= i1[0]; ++i) {
+          const long idx[3] = {i, j, k};
+          bool outside = false;
+          VecD<D> p;
+          for (int d = 0; d < D; ++d) {
+            outside = outside || idx[d] < 0 || (d != 1 && idx[d] >= n[d]);  // no lid
+            p[d] = c.tank.min[d] + (static_cast<double>(idx[d]) + 0.5) * sp[d];
+          }
+          if (outside) emit(p, vol);
+        }
+  }
+  for (std::size_t o = 0; o < c.obstacles.size(); ++o) {
+    const Box& b = c.obstacles[o];
+    std::array<long, 3> n{1, 1, 1};
+    std::array<double, 3> sp{0, 0, 0};
+    const double vol = cells(b, n, sp);
+    const long L = layers(sp);
+    std::array<bool, 3> open_lo{true, true, true}, open_hi{true, true, true};
+    for (int d = 0; d < D; ++d) {
+      open_lo[d] = !(b.min[d] <= tlo[d]);  // a face on (or beyond) a tank wall is no face
+      open_hi[d] = d == 1 || !(b.max[d] >= thi[d]);
+    }
+    for (long k = 0; k < n[2]; ++k)
+      for (long j = 0; j < n[1]; ++j)
+        for (long i = 0; i < n[0]; ++i) {
+          const long idx[3] = {i, j, k};
+          bool band = false, inside = true;
+          VecD<D> p;
+          for (int d = 0; d < D; ++d) {
+            band = band || (open_lo[d] && idx[d] < L) || (open_hi[d] && idx[d] >= n[d] - L);
+            p[d] = b.min[d] + (static_cast<double>(idx[d]) + 0.5) * sp[d];
+            inside = inside && p[d] > tlo[d] && (d == 1 || p[d] < thi[d]);
+          }
+          for (std::size_t q = 0; q < o && band && inside; ++q)  // sampled by an earlier box
+            inside = !inside_box<D>(p, c.obstacles[q]);
+          if (band && inside) emit(p, vol);
+        }
+  }
+}
+
 // Placement and weight of the single boundary layer (Akinci 2012 eq. 4 volumes times beta, layer
 // `offset` behind each wall face), solved on a flat wall for the initial lattice (first fluid row
 // dx/2 from the face) so that the wall row is at rest at rest density:
@@ -396,14 +484,20 @@ ParticleEstimate estimate_d(const Config& c) {
   ParticleEstimate e;
   generate_fluid<D>(c, [&](const VecD<D>&, const Box&) { ++e.fluid; });
   const double support = 2.0 * c.smoothing_ratio * c.spacing;
-  generate_boundary<D>(c, support, wall_layer<D>(c).offset,
-                       [&](const VecD<D>&, const Side&) { ++e.boundary; });
+  if (c.wall_model == WallModel::kAdamiLattice)
+    generate_wall_lattice<D>(c, support, [&](const VecD<D>&, double) { ++e.boundary; });
+  else
+    generate_boundary<D>(c, support, wall_layer<D>(c).offset,
+                         [&](const VecD<D>&, const Side&) { ++e.boundary; });
   const double cell = grid_cell<D>(c);
   double cells = 1.0;
   for (int d = 0; d < D; ++d)
     cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / cell);
   e.bytes = e.fluid * fluid_bytes<D>(c) +
-            e.boundary * (2 * sizeof(VecD<D>) + 2 * sizeof(double) + 2 * sizeof(std::uint32_t)) +
+            e.boundary * (2 * sizeof(VecD<D>) + 2 * sizeof(double) + 2 * sizeof(std::uint32_t) +
+                          (c.wall_model == WallModel::kAdamiLattice
+                               ? sizeof(double) + 1 + sizeof(std::uint32_t)  // p_w, flag, active
+                               : 0)) +
             static_cast<std::size_t>(cells) * (4 * sizeof(std::uint32_t) + 1);
   return e;
 }
@@ -493,21 +587,40 @@ Solver<D>::Solver(const Config& config)
   bbeg_.resize(n);
   bcnt_.resize(n);
 
-  // boundary samples in cell order, Akinci 2012 eq. 4 volumes
+  // boundary samples in cell order
   std::vector<Vec> raw;
+  std::vector<double> raw_vol;
   raw.reserve(est.boundary);
-  const WallLayer layer = wall_layer<D>(cfg_);
-  generate_boundary<D>(cfg_, support, layer.offset,
-                       [&](const Vec& p, const Side&) { raw.push_back(p); });
+  const bool lattice = cfg_.wall_model == WallModel::kAdamiLattice;
+  const WallLayer layer = lattice ? WallLayer{} : wall_layer<D>(cfg_);
+  if (lattice) {
+    raw_vol.reserve(est.boundary);
+    generate_wall_lattice<D>(cfg_, support, [&](const Vec& p, double vol) {
+      raw.push_back(p);
+      raw_vol.push_back(vol);
+    });
+  } else {
+    generate_boundary<D>(cfg_, support, layer.offset,
+                         [&](const Vec& p, const Side&) { raw.push_back(p); });
+  }
   bgrid_.build(raw.data(), raw.size());
   bx_.resize(raw.size());
-  for (std::size_t k = 0; k < raw.size(); ++k) bx_[k] = raw[bgrid_.order()[k]];
+  std::vector<double> bvol(lattice ? raw.size() : 0);
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    const std::uint32_t o = bgrid_.order()[k];
+    bx_[k] = raw[o];
+    if (lattice) bvol[k] = raw_vol[o];
+  }
   bgrid_.set_order_identity();
   bpsi_.assign(bx_.size(), 0.0);
   dispatch([&](const auto& kernel, auto, auto, auto) {
     for_chunks(bx_.size(), [&](std::size_t, std::size_t b, std::size_t e) {
       for (std::size_t k = b; k < e; ++k) {
         const Vec xk = bx_[k];
+        if (lattice) {
+          bpsi_[k] = rho0_ * bvol[k];  // the cell volume
+          continue;
+        }
         double sum = 0.0;
         bgrid_.for_each_range(xk, support, [&](std::uint32_t lb, std::uint32_t le) {
           for (std::uint32_t l = lb; l < le; ++l) {
@@ -519,6 +632,10 @@ Solver<D>::Solver(const Config& config)
       }
     });
   });
+  if (lattice) {
+    bpr_.assign(bx_.size(), 0.0);
+    bflag_.assign(bx_.size(), 0);
+  }
   bnd_.resize(bx_.size());
   for (std::size_t k = 0; k < bx_.size(); ++k) bnd_[k] = {bx_[k], bpsi_[k]};
   for (int d = 0; d < D; ++d) {
@@ -678,20 +795,34 @@ void Solver<D>::sort_by_cell(bool accelerations) {
 // than the support, in memory order. The rows of cells the support ball crosses are collected
 // first, then each row's candidates are tested; the compaction writes every candidate and
 // advances only on a hit (no branch).
+// The distances of up to kSearchBlock particles' lists, as far as they fit: where a particle's
+// did not (a compressed region), its *_at entry is kNone and the density sum computes them.
 template <int D>
-void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e, PairDistances* d2) {
+struct Solver<D>::DistanceBuffer {
+  static constexpr std::size_t kCapacity = 4096;  // 32 KB: 128 neighbours per particle
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  alignas(64) double d2[kCapacity];
+  std::size_t used = 0;
+  std::array<std::uint32_t, kSearchBlock> fluid_at, boundary_at;
+};
+
+// Neighbour lists of the particles [b, e) of chunk c (appended; a chunk's first block starts
+// them): every fluid and boundary particle closer than the support, in memory order. The rows of
+// cells the support ball crosses are collected first, then the candidates tested (candidates.h);
+// with d2, their squared distances are kept for the density sum.
+template <int D>
+void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e, DistanceBuffer* d2) {
   ChunkLists& L = chunks_[c];
-  L.fluid.clear();
-  L.boundary.clear();
-  if (d2) {
-    d2->fluid.clear();
-    d2->boundary.clear();
+  if (b == c * kChunk) {
+    L.fluid.clear();
+    L.boundary.clear();
   }
+  if (d2) d2->used = 0;
   const double R = 2.0 * h_, s2 = support2_;
   std::array<IndexRange, 128> rows;  // (2 ceil(R / cell) + 1)^(D-1) <= 25 rows with cell = R / 2
+  // appends xi's neighbours to out; returns where their distances start in d2 (or kNone)
   auto scan = [&](const UniformGrid<D>& grid, const std::array<const double*, D>& coords,
-                  const Vec& xi, std::uint32_t self, ListVec<std::uint32_t>& out,
-                  ListVec<double>* dist) {
+                  const Vec& xi, std::uint32_t self, ListVec<std::uint32_t>& out) {
     std::size_t nrows = 0, cand = 0;
     grid.for_each_range(xi, R, [&](std::uint32_t kb, std::uint32_t ke) {
       if (kb != ke) rows[nrows++] = {kb, ke};
@@ -699,11 +830,14 @@ void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e, PairDi
     });
     const std::size_t cnt = out.size();
     out.resize(cnt + cand + kSelectSlack);
-    if (dist) dist->resize(cnt + cand + kSelectSlack);
+    const bool keep =
+        d2 && d2->used + cand + kSelectSlack <= std::min(DistanceBuffer::kCapacity, d2_limit_);
+    const std::uint32_t at = keep ? static_cast<std::uint32_t>(d2->used) : DistanceBuffer::kNone;
     const std::size_t end = select_within<D>(coords, xi.data(), rows.data(), nrows, s2, self,
-                                             out.data(), dist ? dist->data() : nullptr, cnt);
+                                             out.data(), keep ? d2->d2 + at : nullptr, cnt);
     out.resize(end);
-    if (dist) dist->resize(end);
+    if (keep) d2->used += end - cnt;
+    return at;
   };
   std::array<const double*, D> fc, bc;
   for (int d = 0; d < D; ++d) fc[d] = xc_[d].data(), bc[d] = bc_[d].data();
@@ -711,12 +845,16 @@ void Solver<D>::search_chunk(std::size_t c, std::size_t b, std::size_t e, PairDi
   for (std::size_t i = b; i < e; ++i) {
     const Vec xi = x_[i];
     fbeg_[i] = static_cast<std::uint32_t>(L.fluid.size());
-    scan(grid_, fc, xi, static_cast<std::uint32_t>(i), L.fluid, d2 ? &d2->fluid : nullptr);
+    const std::uint32_t fat = scan(grid_, fc, xi, static_cast<std::uint32_t>(i), L.fluid);
     fcnt_[i] = static_cast<std::uint32_t>(L.fluid.size()) - fbeg_[i];
     bbeg_[i] = static_cast<std::uint32_t>(L.boundary.size());
-    if (bnear_[bgrid_.linear(bgrid_.coords(xi))])
-      scan(bgrid_, bc, xi, none, L.boundary, d2 ? &d2->boundary : nullptr);
+    std::uint32_t bat = 0;
+    if (bnear_[bgrid_.linear(bgrid_.coords(xi))]) bat = scan(bgrid_, bc, xi, none, L.boundary);
     bcnt_[i] = static_cast<std::uint32_t>(L.boundary.size()) - bbeg_[i];
+    if (d2) {
+      d2->fluid_at[i - b] = fat;
+      d2->boundary_at[i - b] = bat;
+    }
   }
 }
 
@@ -750,43 +888,68 @@ void Solver<D>::evaluate(const K& kernel) {
   // pass 1: lists, density, equation of state
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     const auto t0 = clock::now();
-    PairDistances& d2 = d2_scratch_.local();
-    search_chunk(c, b, e, kCont ? nullptr : &d2);
-    const auto t1 = clock::now();
+    DistanceBuffer d2;
+    double search_s = 0.0;
     const ChunkLists& L = chunks_[c];
-    for (std::size_t i = b; i < e; ++i) {
-      if constexpr (!kCont) {
-        // the squared distances of the search; kernel values and lane sums in vectorised loops
-        const double* fd = d2.fluid.data() + fbeg_[i];
-        alignas(64) double part[kLanes] = {};
-        for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
-          const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb), nl = lane_round(nt);
-          alignas(64) double w[kBlock];
-          for (std::uint32_t t = 0; t < nt; ++t) w[t] = kernel.W(std::sqrt(fd[tb + t]));
-          for (std::uint32_t t = nt; t < nl; ++t) w[t] = 0.0;
-          for (std::uint32_t t = 0; t < nl; t += kLanes)
-            for (std::uint32_t l = 0; l < kLanes; ++l) part[l] += w[t + l];
+    // in blocks of kSearchBlock particles: their lists (timed), then their densities; the
+    // distances of one block only are held
+    for (std::size_t i0 = b; i0 < e; i0 += kSearchBlock) {
+      const std::size_t i1 = std::min(e, i0 + kSearchBlock);
+      const auto ta = clock::now();
+      search_chunk(c, i0, i1, kCont ? nullptr : &d2);
+      search_s += std::chrono::duration<double>(clock::now() - ta).count();
+      for (std::size_t i = i0; i < i1; ++i) {
+        if constexpr (!kCont) {
+          // the squared distances of the search (or, where they did not fit, of the positions,
+          // by the same formula); kernel values and lane sums in vectorised loops
+          const Vec xi = x_[i];
+          auto dist2 = [&](const Vec& y) {
+            const Vec r = xi - y;
+            double q = r[0] * r[0] + r[1] * r[1];
+            if constexpr (D == 3) q += r[2] * r[2];
+            return q;
+          };
+          const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
+          const std::uint32_t fat = d2.fluid_at[i - i0], bat = d2.boundary_at[i - i0];
+          const double* fd = fat == DistanceBuffer::kNone ? nullptr : d2.d2 + fat;
+          alignas(64) double part[kLanes] = {};
+          for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
+            const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb), nl = lane_round(nt);
+            alignas(64) double w[kBlock];
+            if (fd)
+              for (std::uint32_t t = 0; t < nt; ++t) w[t] = fd[tb + t];
+            else
+              for (std::uint32_t t = 0; t < nt; ++t) w[t] = dist2(x_[nb[tb + t]]);
+            for (std::uint32_t t = 0; t < nt; ++t) w[t] = kernel.W(std::sqrt(w[t]));
+            for (std::uint32_t t = nt; t < nl; ++t) w[t] = 0.0;
+            for (std::uint32_t t = 0; t < nl; t += kLanes)
+              for (std::uint32_t l = 0; l < kLanes; ++l) part[l] += w[t + l];
+          }
+          const double wf = w0 + lane_sum(part);
+          double wb = 0.0;
+          const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
+          const double* bd = bat == DistanceBuffer::kNone ? nullptr : d2.d2 + bat;
+          for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t)
+            wb += bnd_[bb[t]].psi * kernel.W(std::sqrt(bd ? bd[t] : dist2(bnd_[bb[t]].x)));
+          rho_[i] = m * wf + wb;
+          eos(i);
+        } else {
+          eos(i);
         }
-        const double wf = w0 + lane_sum(part);
-        double wb = 0.0;
-        const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
-        const double* bd = d2.boundary.data() + bbeg_[i];
-        for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t)
-          wb += bnd_[bb[t]].psi * kernel.W(std::sqrt(bd[t]));
-        rho_[i] = m * wf + wb;
-        eos(i);
-      } else {
-        eos(i);
       }
     }
-    const auto t2 = clock::now();
-    chunk_search_s_[c] = std::chrono::duration<double>(t1 - t0).count();
-    chunk_total_s_[c] = std::chrono::duration<double>(t2 - t0).count();
+    chunk_search_s_[c] = search_s;
+    chunk_total_s_[c] = std::chrono::duration<double>(clock::now() - t0).count();
   });
+
+  // lattice walls: the pressure of the wall samples near fluid
+  if (!bpr_.empty()) wall_pressure(kernel);
+  const double* const bpr = bpr_.empty() ? nullptr : bpr_.data();
 
   // pass 2: accelerations (+ density rate); a zero viscosity gives bitwise the result of none
   const double eps_h2 = 0.01 * h_ * h_, tiny = 1e-6 * h_, tiny2 = tiny * tiny;
   const double visc = visc_coef_, kappa = kappa_;
+  const double core = kCoreStrength * c_ * c_ / dx_, inv_core = 1.0 / (kCoreRadius * dx_);
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     const auto t0 = clock::now();
     const ChunkLists& L = chunks_[c];
@@ -860,6 +1023,13 @@ void Solver<D>::evaluate(const K& kernel) {
         const double r = std::sqrt(r2);
         const double F = kernel.grad_factor(r, 1.0 / r);
         double s = -Pi;  // Akinci 2012 eq. 10: the energy-consistent wall term (no mirror factor)
+        if (bpr) {
+          // lattice walls: Adami 2012 eq. 29 with p_w / rho_w^2 of the sample, and the core
+          // repulsion of a particle pushed into the first wall row (see wall_pressure)
+          s -= bpr[bb[t]];
+          const double q = positive_part(1.0 - r * inv_core);
+          accb += (core * q * q / r) * xik;
+        }
         if constexpr (kVisc) s += visc_b * negative_part(vi.dot(xik)) / (r2 + eps_h2);
         accb += (bk.psi * s * F) * xik;
       }
@@ -875,6 +1045,64 @@ void Solver<D>::evaluate(const K& kernel) {
   }
   const double wall = std::chrono::duration<double>(clock::now() - t_begin).count();
   if (total > 0.0) neighbor_seconds_ += wall * search / total;
+}
+
+// Wall pressure of the lattice wall samples (Adami, Hu & Adams 2012, J. Comput. Phys. 231,
+// eq. 27, static walls a_w = 0): the Shepard average of the fluid pressure around the sample plus
+// the hydrostatic head to it,
+//   p_w = (sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf) / sum_f W_wf,
+// and rho_w from the inverse Tait equation (eq. 28); the force term of eq. 29 is then the symmetric
+// -sum_w rho0 V_w (p_a / rho_a^2 + p_w / rho_w^2) grad W_aw. The lattice leaves the face itself
+// unguarded: a particle in the hollow between the first wall row's samples on the face is 0.87 dx
+// from the four nearest in 3D (0.71 dx in 2D), closer than a lattice neighbour but not by much, so
+// a stagnating or grazing flow touched faces and convex corners (10 put-backs in the 2 m column,
+// 52 at the box on the floor). A core repulsion of each sample closer than r_c = 0.9 dx,
+//   a_a += 0.5 (c^2 / dx) (1 - r / r_c)^2 x_aw / r,
+// guards it (a repulsive boundary force in the manner of Monaghan & Kajtar 2009, CPC 180, here
+// only a backstop: the start lattice keeps dx, so a fluid at rest never feels it); it is the force
+// of a static potential, conservative like the rest of the wall. Only the samples in some fluid
+// particle's list this step (flags set by a gather over the lists, each to the same value), each
+// a gather over the fluid grid summed in cell order: the same bits for any thread count.
+template <int D>
+template <class K>
+void Solver<D>::wall_pressure(const K& kernel) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks_.size()), [&](const auto& r) {
+    for (std::size_t c = r.begin(); c != r.end(); ++c)
+      for (std::uint32_t k : chunks_[c].boundary)
+        std::atomic_ref<std::uint8_t>(bflag_[k]).store(1, std::memory_order_relaxed);
+  });
+  bactive_.clear();
+  for (std::size_t k = 0; k < bflag_.size(); ++k)
+    if (bflag_[k]) {
+      bactive_.push_back(static_cast<std::uint32_t>(k));
+      bflag_[k] = 0;
+    }
+  const double R = 2.0 * h_, s2 = support2_, inv_B = 1.0 / B_;
+  const bool clamp = cfg_.clamp_negative_pressure;
+  for_chunks(bactive_.size(), [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t t = b; t < e; ++t) {
+      const std::uint32_t w = bactive_[t];
+      const Vec xw = bx_[w];
+      double sw = 0.0, sp = 0.0;
+      Vec sr = Vec::Zero();
+      grid_.for_each_range(xw, R, [&](std::uint32_t lb, std::uint32_t le) {
+        for (std::uint32_t l = lb; l < le; ++l) {
+          const Vec r = xw - x_[l];
+          const double r2 = r.squaredNorm();
+          if (r2 < s2) {
+            const double W = kernel.W(std::sqrt(r2));
+            sw += W;
+            sp += p_[l] * W;
+            sr += (rho_[l] * W) * r;
+          }
+        }
+      });
+      double p = sw > 0.0 ? (sp + g_.dot(sr)) / sw : 0.0;
+      if (clamp) p = std::max(p, 0.0);
+      const double rho = rho0_ * std::pow(std::max(p * inv_B + 1.0, 1e-3), 1.0 / 7.0);
+      bpr_[w] = p / (rho * rho);
+    }
+  });
 }
 
 // Continuity density rate (Monaghan 1992 eq. 3.3 with the Akinci 2012 wall term) plus the
@@ -1176,9 +1404,10 @@ std::size_t Solver<D>::memory_bytes() const {
     return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type);
   };
   std::size_t b = vb(x_) + vb(v_) + vb(a_) + vb(rho_) + vb(p_) + vb(pr_) + vb(drho_) + vb(id_) +
-                  vb(bx_) + vb(bpsi_) + vb(bnd_) + vb(bnear_) + vb(state_) + vb(fbeg_) + vb(fcnt_) +
-                  vb(bbeg_) + vb(bcnt_) + vb(scratch_vec_) + vb(scratch_d_) + vb(scratch_id_) +
-                  vb(chunks_) + vb(chunk_search_s_) + vb(chunk_total_s_) + grid_.memory_bytes() +
+                  vb(bx_) + vb(bpsi_) + vb(bnd_) + vb(bnear_) + vb(bpr_) + vb(bflag_) +
+                  vb(bactive_) + vb(state_) + vb(fbeg_) + vb(fcnt_) + vb(bbeg_) + vb(bcnt_) +
+                  vb(scratch_vec_) + vb(scratch_d_) + vb(scratch_id_) + vb(chunks_) +
+                  vb(chunk_search_s_) + vb(chunk_total_s_) + grid_.memory_bytes() +
                   bgrid_.memory_bytes();
   for (int d = 0; d < D; ++d) b += vb(xc_[d]) + vb(bc_[d]);
   for (const ChunkLists& L : chunks_) b += vb(L.fluid) + vb(L.boundary);

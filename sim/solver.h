@@ -7,8 +7,12 @@
 //     boundary volume eq. 4 psi_b = rho0 / sum_k W_bk, density eq. 6, pressure force eq. 10
 //     -psi_b (p_a/rho_a^2) grad W_ab: exactly -dE/dx_a of the internal energy with the wall term in
 //     the density sum, so the step is conservative and damping settles any state (a mirrored
-//     factor 2, or an extrapolated wall pressure (Adami 2012), is not, and pumps energy into a
-//     tank at rest); friction as eq. 11-13.
+//     factor 2, or a per-pair extrapolated head, is not, and pumps energy into a tank at rest);
+//     friction as eq. 11-13. (WallModel::kAkinciLayer)
+//   Lattice walls (WallModel::kAdamiLattice): the fluid lattice continued into the walls (cell
+//     volumes, every fluid row sums the full lattice), the wall pressure of Adami, Hu & Adams 2012
+//     (J. Comput. Phys. 231) eq. 27 from a gather pass over the samples near fluid, the symmetric
+//     force eq. 29, and a core repulsion within 0.9 dx of a sample (see wall_pressure).
 //   Continuity density: Monaghan 1992 eq. 3.3 d rho_a/dt = sum_b m_b v_ab . grad W_ab, with the
 //     delta-SPH density diffusion (Molteni & Colagrossi 2009, CPC 180, eq. 9; delta = 0.1) less its
 //     hydrostatic part (Fourtakas et al. 2019, Comput. Fluids 190, eq. 18); no diffusion across
@@ -20,8 +24,6 @@
 // of neighbours the compiler vectorises and sum in list order, so any thread count gives the same
 // bits.
 #pragma once
-
-#include <tbb/enumerable_thread_specific.h>
 
 #include <cstdint>
 #include <memory>
@@ -72,8 +74,14 @@ class Solver final : public Simulation {
   const std::vector<double>& densities() const { return rho_; }
   // Continuity only: d rho/dt of the last step (after construction: of the state at rest).
   const std::vector<double>& density_rates() const { return drho_; }
+  // Boundary samples (static, cell order) and their psi = rho0 V_b.
+  const std::vector<Vec>& boundary_positions() const { return bx_; }
+  const std::vector<double>& boundary_psi() const { return bpsi_; }
   // Mean number of fluid + boundary neighbours per fluid particle at the last search.
   double mean_neighbors() const;
+  // Tests only: caps the distances the search hands to the density sum (0: the density sum
+  // computes them all from the positions, as it does where a compressed region overflows them).
+  void limit_search_distances(std::size_t n) { d2_limit_ = n; }
 
  private:
   // The search grows its lists by the candidates of a particle and trims them to the hits: an
@@ -101,10 +109,9 @@ class Solver final : public Simulation {
   struct ChunkLists {
     ListVec<std::uint32_t> fluid, boundary;
   };
-  // Squared pair distances of one chunk's lists, from the search to the density sum.
-  struct PairDistances {
-    ListVec<double> fluid, boundary;
-  };
+  // Squared pair distances of a block of particles' lists, from the search to the density sum
+  // (a buffer on the stack; defined in solver.cpp).
+  struct DistanceBuffer;
   // What the force loop reads of a neighbour, in one place: 64 bytes (one cache line) in 3D.
   struct alignas(D == 3 ? 64 : 16) FluidState {
     Vec x;
@@ -123,8 +130,10 @@ class Solver final : public Simulation {
   void evaluate(const K& kernel);
   template <class K>
   void continuity_rate(const K& kernel);
+  template <class K>
+  void wall_pressure(const K& kernel);
   void sort_by_cell(bool accelerations);
-  void search_chunk(std::size_t c, std::size_t b, std::size_t e, PairDistances* d2 = nullptr);
+  void search_chunk(std::size_t c, std::size_t b, std::size_t e, DistanceBuffer* d2 = nullptr);
   void step(double dt);
   void update_extrema();
   std::size_t clamp_particle(Vec& x, Vec& v) const;
@@ -151,14 +160,18 @@ class Solver final : public Simulation {
   std::vector<BoundarySample> bnd_;        // bx_, bpsi_ side by side for the pair loops
   std::array<std::vector<double>, D> bc_;  // bx_ by coordinate
   std::vector<std::uint8_t> bnear_;        // cells within the support of a boundary sample
+  // lattice walls (WallModel::kAdamiLattice) only: p_w / rho_w^2 of the samples near fluid
+  std::vector<double> bpr_;
+  std::vector<std::uint8_t> bflag_;     // in a fluid particle's list this step
+  std::vector<std::uint32_t> bactive_;  // the flagged samples, in index order
   UniformGrid<D> bgrid_;
 
   // neighbour search: grid cells of h (half the support), arrays in cell order every step
   UniformGrid<D> grid_;
   std::vector<FluidState> state_;
   std::vector<ChunkLists> chunks_;
-  tbb::enumerable_thread_specific<PairDistances> d2_scratch_;  // per thread, reused
-  std::vector<double> chunk_search_s_, chunk_total_s_;         // thread seconds per chunk
+  std::size_t d2_limit_ = static_cast<std::size_t>(-1);
+  std::vector<double> chunk_search_s_, chunk_total_s_;  // thread seconds per chunk
   std::vector<std::uint32_t> fbeg_, fcnt_, bbeg_, bcnt_;
   std::vector<Vec> scratch_vec_;
   std::vector<double> scratch_d_;
@@ -170,6 +183,8 @@ class Solver final : public Simulation {
   std::size_t clamped_in_step_ = 0;
   static constexpr double kDelta = 0.1;          // delta-SPH diffusion coefficient (Molteni 2009)
   static constexpr double kDensityLimit = 10.0;  // a density above this x rho0 stops the run
+  // lattice walls: core repulsion within kCoreRadius dx of a sample, kCoreStrength c^2 / dx
+  static constexpr double kCoreRadius = 0.9, kCoreStrength = 0.5;
   double neighbor_seconds_ = 0.0;
 };
 

@@ -149,8 +149,9 @@ TEST(HardCases, ParticlePushedOutIsCountedAndPutBack) {
 // 6 m/s): no particle ends a step through a wall or inside the obstacle, everything stays finite,
 // and the mechanical energy (kinetic + potential) never exceeds its initial value by more than 1 %.
 // Returns the number of particles the solver had to put back.
-std::size_t slam_tall_column() {
+std::size_t slam_tall_column(WallModel walls = Config{}.wall_model) {
   Config c;
+  c.wall_model = walls;
   c.dimension = 2;
   c.spacing = 0.04;
   c.tank = test::box2(0.0, 0.0, 3.0, 6.0);  // walls high enough that no splash goes over
@@ -194,12 +195,19 @@ TEST(HardCases, TallColumnNeedsNoPutBack) {
   EXPECT_EQ(slam_tall_column(), 0u);
 }
 
+// The same with the lattice walls (WallModel::kAdamiLattice): 10 put-backs at the floor, the far
+// wall and the box's top corner without the core repulsion of the first wall row, 0 with it.
+TEST(HardCases, TallColumnNeedsNoPutBackWithLatticeWalls) {
+  EXPECT_EQ(slam_tall_column(WallModel::kAdamiLattice), 0u);
+}
+
 // A 3D dam break into a box standing on the floor (dx = 0.025 m, up to ~1.7 m/s): the walls hold
 // by themselves, no particle needs putting back and none ends inside the box. Before the box's
 // floor-side faces were left open and its face layers carried down to the floor's layer, fluid
 // crept under the face layer near the floor (74 put-backs; 16 with the edge twins alone).
-TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBack) {
+void obstacle_on_the_floor(WallModel walls) {
   Config c;
+  c.wall_model = walls;
   c.dimension = 3;
   c.spacing = 0.025;
   c.tank = test::box3(0, 0, 0, 1.0, 1.2, 0.3);  // high enough that no splash goes over
@@ -226,10 +234,21 @@ TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBack) {
   EXPECT_EQ(put_back, 0u);
 }
 
+TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBack) {
+  obstacle_on_the_floor(Config{}.wall_model);
+}
+
+// With the lattice walls: 52 put-backs on the box's front face (stagnating flow in the hollows of
+// its first wall row) without the core repulsion, 0 with it.
+TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBackWithLatticeWalls) {
+  obstacle_on_the_floor(WallModel::kAdamiLattice);
+}
+
 // Still water held for 5 s: at rest, the centre of mass stays put, density within 1 % for every
 // particle below the top two layers (the surface rows are short of neighbours in the summation).
-TEST(HardCases, HydrostaticTankHeldForFiveSeconds) {
-  const Config c = test::hydrostatic_2d(0.1, 0.005);
+void hold_tank_five_seconds(WallModel walls) {
+  Config c = test::hydrostatic_2d(0.1, 0.005);
+  c.wall_model = walls;
   auto sim = Simulation::create(c);
   auto com = [](const Snapshot& s) {
     double cx = 0.0, cy = 0.0;
@@ -256,6 +275,15 @@ TEST(HardCases, HydrostaticTankHeldForFiveSeconds) {
               (c1.second - c0.second) / c.spacing);
   EXPECT_LT(st.max_speed, 0.01 * vref);
   EXPECT_LT(std::hypot(c1.first - c0.first, c1.second - c0.second), 0.1 * c.spacing);
+}
+
+TEST(HardCases, HydrostaticTankHeldForFiveSeconds) {
+  hold_tank_five_seconds(Config{}.wall_model);
+}
+
+// The lattice walls' wall pressure follows the fluid (Adami 2012): no energy pumped into the tank.
+TEST(HardCases, HydrostaticTankHeldForFiveSecondsWithLatticeWalls) {
+  hold_tank_five_seconds(WallModel::kAdamiLattice);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "sim/solver.h"
 #include "sim_test_util.h"
 
 namespace wcsph::sim {
@@ -145,6 +146,43 @@ TEST(Solver, ZeroStrengthEffectsGiveTheBitsOfNoEffect) {
   Config some = none;
   some.viscosity = ViscosityParams{0.1};
   EXPECT_FALSE(same_bytes(a, run_with_threads(some, 2, t)));
+}
+
+// The density sum takes the squared distances from the search, and computes them from the
+// positions (the same formula) where a block's did not fit in its buffer: capping the buffer
+// (nothing kept, or part of a block) gives the bits of the uncapped run, 2D and 3D, with walls and
+// an obstacle.
+template <int D>
+std::vector<double> densities_with_distance_limit(const Config& cfg, std::size_t limit) {
+  auto sim = Simulation::create(cfg);
+  auto& solver = dynamic_cast<Solver<D>&>(*sim);
+  solver.limit_search_distances(limit);
+  FrameStats st;
+  sim->advance_to(0.05, st);
+  EXPECT_GT(st.steps, 10);
+  std::vector<double> out = solver.densities();
+  for (const auto& x : solver.positions())
+    for (int d = 0; d < D; ++d) out.push_back(x[d]);
+  return out;
+}
+
+TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
+  for (int dim : {2, 3}) {
+    Config cfg;
+    cfg.dimension = dim;
+    cfg.spacing = 0.02;
+    cfg.tank = test::box3(0, 0, 0, 0.5, 0.4, 0.3);
+    cfg.fluid_blocks = {test::box3(0, 0, 0, 0.2, 0.2, 0.3)};
+    cfg.obstacles = {test::box3(0.3, 0, 0.1, 0.35, 0.1, 0.2)};
+    auto run = [&](std::size_t limit) {
+      return dim == 3 ? densities_with_distance_limit<3>(cfg, limit)
+                      : densities_with_distance_limit<2>(cfg, limit);
+    };
+    const std::vector<double> full = run(static_cast<std::size_t>(-1));
+    // densities and positions, bitwise (vector == compares the doubles exactly)
+    EXPECT_TRUE(full == run(0)) << dim << "D, nothing kept";
+    EXPECT_TRUE(full == run(700)) << dim << "D, part of each block kept";
+  }
 }
 
 TEST(Solver, EstimateMatchesTheCreatedSolver) {
