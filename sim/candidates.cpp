@@ -49,7 +49,7 @@ std::size_t avx512(const std::array<const double*, D>& coords, const double* p,
     const std::uint32_t b = ranges[r].begin, e = ranges[r].end;
     for (std::uint32_t k = b; k < e; k += 8) {
       const std::uint32_t rest = e - k;
-      const __mmask8 in = rest >= 8 ? __mmask8(0xFF) : __mmask8((1u << rest) - 1u);
+      const __mmask8 in = static_cast<__mmask8>(_bzhi_u32(0xFFu, rest));  // rest >= 1
       const __m512d dx = _mm512_sub_pd(px, _mm512_maskz_loadu_pd(in, cx + k));
       const __m512d dy = _mm512_sub_pd(py, _mm512_maskz_loadu_pd(in, cy + k));
       __m512d d2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
