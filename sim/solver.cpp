@@ -959,12 +959,17 @@ void Solver<D>::evaluate(const K& kernel) {
       [[maybe_unused]] const Vec vi = si.v;
       [[maybe_unused]] const double rhoi = si.rho;
       const double Pi = si.pr;
-      Vec acc = Vec::Zero();
-      [[maybe_unused]] Vec coh = Vec::Zero();
+      // lane partial sums of the acceleration and the cohesion (see lane_sum)
+#ifdef WCSPH_GATHER_AVX512
+      __m512d pa[D], pc[D];
+      for (int d = 0; d < D; ++d) pa[d] = pc[d] = _mm512_setzero_pd();
+#else
+      alignas(64) double pa[D][kLanes] = {}, pc[D][kLanes] = {};
+#endif
       const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
       // blocks of kBlock neighbours: gather into structure-of-arrays (coincident pairs get a
       // fixed antisymmetric direction), the pair scalars in a loop without gathers or sums that
-      // the compiler vectorises, then the sums in list order (bitwise the plain loop's result)
+      // the compiler vectorises, then the lane sums
       for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
         const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
         alignas(64) double dx[D][kBlock], r2[kBlock], prj[kBlock], coef[kBlock];
@@ -1005,11 +1010,44 @@ void Solver<D>::evaluate(const K& kernel) {
           coef[t] = s * F;
           if constexpr (kSurf) w[t] = kernel.W(r);
         }
-        for (std::uint32_t t = 0; t < nt; ++t) {
-          for (int d = 0; d < D; ++d) acc[d] += coef[t] * dx[d][t];
-          if constexpr (kSurf)
-            for (int d = 0; d < D; ++d) coh[d] -= w[t] * dx[d][t];
+        // the tail to whole lanes with zero terms, then the lane sums
+        const std::uint32_t nl = lane_round(nt);
+        for (std::uint32_t t = nt; t < nl; ++t) {
+          coef[t] = 0.0;
+          if constexpr (kSurf) w[t] = 0.0;
+          for (int d = 0; d < D; ++d) dx[d][t] = 0.0;
         }
+#ifdef WCSPH_GATHER_AVX512
+        for (std::uint32_t t = 0; t < nl; t += kLanes) {
+          const __m512d cf = _mm512_load_pd(coef + t);
+          for (int d = 0; d < D; ++d) {
+            const __m512d x = _mm512_load_pd(dx[d] + t);
+            pa[d] = _mm512_add_pd(pa[d], _mm512_mul_pd(cf, x));
+            if constexpr (kSurf)
+              pc[d] = _mm512_sub_pd(pc[d], _mm512_mul_pd(_mm512_load_pd(w + t), x));
+          }
+        }
+#else
+        for (std::uint32_t t = 0; t < nl; t += kLanes)
+          for (int d = 0; d < D; ++d)
+            for (std::uint32_t l = 0; l < kLanes; ++l) {
+              pa[d][l] += coef[t + l] * dx[d][t + l];
+              if constexpr (kSurf) pc[d][l] -= w[t + l] * dx[d][t + l];
+            }
+#endif
+      }
+      Vec acc, coh;
+      for (int d = 0; d < D; ++d) {
+#ifdef WCSPH_GATHER_AVX512
+        alignas(64) double la[kLanes], lc[kLanes];
+        _mm512_store_pd(la, pa[d]);
+        _mm512_store_pd(lc, pc[d]);
+        acc[d] = lane_sum(la);
+        coh[d] = lane_sum(lc);
+#else
+        acc[d] = lane_sum(pa[d]);
+        coh[d] = lane_sum(pc[d]);
+#endif
       }
       acc *= m;
       if constexpr (kSurf) acc += kappa * coh;
