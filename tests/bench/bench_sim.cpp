@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <memory>
+#include <sstream>
+#include <string>
 
 #include "sim/simulation.h"
 #include "sim/solver.h"
@@ -40,12 +42,18 @@ void run_dam_break_3d(benchmark::State& state, WallModel walls) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
   const double dx = 0.4 / std::cbrt(static_cast<double>(state.range(0)));
   auto sim = Simulation::create(dam_break_3d(dx, effects, walls));
-  // past the first instant, so the column is moving
+  // past the first instant, so the column is moving; every iteration simulates the same 2 ms
+  // from this state (the same steps and neighbours, whatever the speed: builds compare fairly)
   FrameStats st;
   sim->advance_to(0.01, st);
+  std::ostringstream saved;
+  sim->save_state(saved);
+  const std::string start = saved.str();
   long steps = 0;
   double sim_s = 0.0, nb_s = 0.0;
   for (auto _ : state) {
+    std::istringstream in(start);
+    sim->load_state(in);
     sim->advance_to(sim->time() + 0.002, st);
     steps += st.steps;
     sim_s += st.sim_seconds;
