@@ -929,8 +929,17 @@ void Solver<D>::evaluate(const K& kernel) {
           double wb = 0.0;
           const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
           const double* bd = bat == DistanceBuffer::kNone ? nullptr : d2.d2 + bat;
-          for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t)
-            wb += bnd_[bb[t]].psi * kernel.W(std::sqrt(bd ? bd[t] : dist2(bnd_[bb[t]].x)));
+          for (std::uint32_t tb = 0, cnt = bcnt_[i]; tb < cnt; tb += kBlock) {
+            const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
+            alignas(64) double w[kBlock], psi[kBlock];
+            for (std::uint32_t t = 0; t < nt; ++t) {
+              const BoundarySample& bk = bnd_[bb[tb + t]];
+              psi[t] = bk.psi;
+              w[t] = bd ? bd[tb + t] : dist2(bk.x);
+            }
+            for (std::uint32_t t = 0; t < nt; ++t) w[t] = psi[t] * kernel.W(std::sqrt(w[t]));
+            for (std::uint32_t t = 0; t < nt; ++t) wb += w[t];
+          }
           rho_[i] = m * wf + wb;
           eos(i);
         } else {
