@@ -60,18 +60,13 @@ class UniformGrid {
   // Stable counting sort: order()[k] is the k-th point in cell order, equal cells keep index order.
   void build(const Vec* pts, std::size_t n) {
     cell_of_.resize(n);
-    order_.resize(n);
-    std::fill(cell_start_.begin(), cell_start_.end(), 0u);
-    for (std::size_t i = 0; i < n; ++i) {
-      cell_of_[i] = linear(coords(pts[i]));
-      ++cell_start_[cell_of_[i] + 1];
-    }
-    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-    fill_ = cell_start_;
-    for (std::size_t i = 0; i < n; ++i)
-      order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) cell_of_[i] = linear(coords(pts[i]));
+    sort_cells();
   }
-
+  // The same with the points' cells (linear(coords(p))) already in cells() (the caller may
+  // compute them in parallel): cells().resize(n), fill, then build_from_cells().
+  std::vector<std::uint32_t>& cells() { return cell_of_; }
+  void build_from_cells() { sort_cells(); }
   // After the caller permuted its arrays into order(): the sorted order becomes the identity.
   void set_order_identity() {
     for (std::size_t k = 0; k < order_.size(); ++k) order_[k] = static_cast<std::uint32_t>(k);
@@ -230,17 +225,29 @@ class UniformGrid {
   }
 
   std::size_t memory_bytes() const {
-    return (cell_start_.capacity() + fill_.capacity() + order_.capacity() + cell_of_.capacity() +
+    return (cell_start_.capacity() + order_.capacity() + cell_of_.capacity() +
             ball_first_.capacity()) *
                sizeof(std::uint32_t) +
            ball_rows_.capacity() * sizeof(BallRow);
   }
 
  private:
+  // counts per cell, their running sum (each cell's end), then the points scattered from the last
+  // to the first, each to just before its cell's end (stable; the ends become the starts)
+  void sort_cells() {
+    const std::size_t n = cell_of_.size();
+    order_.resize(n);
+    std::fill(cell_start_.begin(), cell_start_.end(), 0u);
+    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i]];
+    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+    for (std::size_t i = n; i-- > 0;)
+      order_[--cell_start_[cell_of_[i]]] = static_cast<std::uint32_t>(i);
+  }
+
   Vec lo_ = Vec::Zero();
   double cell_ = 1.0, inv_cell_ = 1.0;
   std::array<int, D> dims_{};
-  std::vector<std::uint32_t> cell_start_, fill_, order_, cell_of_;
+  std::vector<std::uint32_t> cell_start_, order_, cell_of_;
   // prepare_ball's tables
   static constexpr int kBallBins = 4;
   struct BallRow {

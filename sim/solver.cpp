@@ -764,7 +764,12 @@ inline std::uint32_t lane_round(std::uint32_t n) {
 template <int D>
 void Solver<D>::sort_by_cell(bool accelerations) {
   const std::size_t n = x_.size();
-  grid_.build(x_.data(), n);
+  auto& cells = grid_.cells();  // the cells in parallel, the counting sort serial
+  cells.resize(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
+    for (std::size_t k = r.begin(); k != r.end(); ++k) cells[k] = grid_.linear(grid_.coords(x_[k]));
+  });
+  grid_.build_from_cells();
   const auto& ord = grid_.order();
   scratch_vec_.resize(n);
   scratch_d_.resize(n);
