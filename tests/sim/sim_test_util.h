@@ -64,6 +64,29 @@ inline Config hydrostatic_3d(double H = 0.1, double dx = 0.01) {
   return c;
 }
 
+// A small tank with a water block and a box obstacle (dx 0.02 m), 2D or 3D.
+inline Config tank_with_box(int dim) {
+  Config c;
+  c.dimension = dim;
+  c.spacing = 0.02;
+  c.tank = box3(0, 0, 0, 0.5, 0.4, 0.3);
+  c.fluid_blocks = {box3(0, 0, 0, 0.2, 0.2, 0.3)};
+  c.obstacles = {box3(0.3, 0, 0.1, 0.35, 0.1, 0.2)};
+  return c;
+}
+// A small 3D dam break against a box with every effect on (dx 0.02 m).
+inline Config dam_break_3d_all_effects() {
+  Config c;
+  c.dimension = 3;
+  c.spacing = 0.02;
+  c.tank = box3(0, 0, 0, 0.4, 0.3, 0.2);
+  c.fluid_blocks = {box3(0, 0, 0, 0.16, 0.2, 0.2)};
+  c.obstacles = {box3(0.25, 0, 0.05, 0.3, 0.06, 0.15)};
+  c.viscosity = ViscosityParams{0.1};
+  c.surface_tension = SurfaceTensionParams{0.02};
+  return c;
+}
+
 // Front of a surge: sim::surge_front (the definition `wcsph study` uses too).
 inline double front_x(const Snapshot& s, double r) {
   return surge_front(s, r);

@@ -29,14 +29,7 @@ TEST(Solver, DamBreakIsBitwiseIdenticalForOneAndTwoThreads) {
 }
 
 TEST(Solver, ThreeDWithAllEffectsIsBitwiseIdenticalForOneAndTwoThreads) {
-  Config cfg;
-  cfg.dimension = 3;
-  cfg.spacing = 0.02;
-  cfg.tank = test::box3(0, 0, 0, 0.4, 0.3, 0.2);
-  cfg.fluid_blocks = {test::box3(0, 0, 0, 0.16, 0.2, 0.2)};
-  cfg.obstacles = {test::box3(0.25, 0, 0.05, 0.3, 0.06, 0.15)};
-  cfg.viscosity = ViscosityParams{0.1};
-  cfg.surface_tension = SurfaceTensionParams{0.02};
+  const Config cfg = test::dam_break_3d_all_effects();
   const Snapshot s1 = run_with_threads(cfg, 1, 0.1);
   const Snapshot s2 = run_with_threads(cfg, 2, 0.1);
   EXPECT_TRUE(same_bytes(s1, s2));
@@ -168,12 +161,7 @@ std::vector<double> densities_with_distance_limit(const Config& cfg, std::size_t
 
 TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
   for (int dim : {2, 3}) {
-    Config cfg;
-    cfg.dimension = dim;
-    cfg.spacing = 0.02;
-    cfg.tank = test::box3(0, 0, 0, 0.5, 0.4, 0.3);
-    cfg.fluid_blocks = {test::box3(0, 0, 0, 0.2, 0.2, 0.3)};
-    cfg.obstacles = {test::box3(0.3, 0, 0.1, 0.35, 0.1, 0.2)};
+    const Config cfg = test::tank_with_box(dim);
     auto run = [&](std::size_t limit) {
       return dim == 3 ? densities_with_distance_limit<3>(cfg, limit)
                       : densities_with_distance_limit<2>(cfg, limit);
@@ -187,12 +175,7 @@ TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
 
 TEST(Solver, EstimateMatchesTheCreatedSolver) {
   for (int dim : {2, 3}) {
-    Config cfg;
-    cfg.dimension = dim;
-    cfg.spacing = 0.02;
-    cfg.tank = test::box3(0, 0, 0, 0.5, 0.4, 0.3);
-    cfg.fluid_blocks = {test::box3(0, 0, 0, 0.2, 0.2, 0.3)};
-    cfg.obstacles = {test::box3(0.3, 0, 0.1, 0.35, 0.1, 0.2)};
+    const Config cfg = test::tank_with_box(dim);
     const ParticleEstimate e = estimate(cfg);
     auto sim = Simulation::create(cfg);
     EXPECT_EQ(e.fluid, sim->fluid_count());

@@ -183,14 +183,7 @@ TEST(LatticeWalls, EstimateCountsTheSamples) {
 // The wall pressure pass is a gather with fixed sums: any thread count, the same bits; a resumed
 // run continues bit for bit (the wall pressures are recomputed from the state each step).
 TEST(LatticeWalls, ThreadCountAndResumeGiveTheSameBits) {
-  Config cfg;
-  cfg.dimension = 3;
-  cfg.spacing = 0.02;
-  cfg.tank = test::box3(0, 0, 0, 0.4, 0.3, 0.2);
-  cfg.fluid_blocks = {test::box3(0, 0, 0, 0.16, 0.2, 0.2)};
-  cfg.obstacles = {test::box3(0.25, 0, 0.05, 0.3, 0.06, 0.15)};
-  cfg.viscosity = ViscosityParams{0.1};
-  cfg.surface_tension = SurfaceTensionParams{0.02};
+  Config cfg = test::dam_break_3d_all_effects();
   cfg.wall_model = WallModel::kAdamiLattice;
   EXPECT_TRUE(
       test::same_bytes(test::run_with_threads(cfg, 1, 0.1), test::run_with_threads(cfg, 2, 0.1)));
