@@ -120,7 +120,9 @@ void validate(const Config& c) {
   for (int d = 0; d < dim; ++d)
     if (!(c.tank.max[d] > c.tank.min[d])) bad("tank must have max > min on every axis");
   if (c.fluid_blocks.empty()) bad("at least one fluid block is required");
-  const double tol = 1e-9 * (c.tank.max - c.tank.min).head(dim).maxCoeff();
+  double extent = 0.0;  // a plain loop: Eigen's dynamic head() trips GCC 12 (see gravity_norm)
+  for (int d = 0; d < dim; ++d) extent = std::max(extent, c.tank.max[d] - c.tank.min[d]);
+  const double tol = 1e-9 * extent;
   for (std::size_t b = 0; b < c.fluid_blocks.size(); ++b) {
     const Box& f = c.fluid_blocks[b];
     if (!finite_box(f, dim)) bad("fluid block " + std::to_string(b) + " must be finite");
