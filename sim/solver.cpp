@@ -9,8 +9,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <istream>
 #include <limits>
@@ -748,10 +746,10 @@ inline bool gather8_avx512(const double* base, const std::uint32_t* nb, const do
 }
 #endif
 
-// The pair loops add into kLanes partial sums, lane l taking the neighbours l, l + kLanes, ... of
-// the list (a block's tail adds zeros), then the lanes in this fixed tree. The order is the
-// source's, so every build (any vector width) and any thread count gives the same bits, and a sum
-// is not one chain of dependent additions.
+// The fluid pair loops (density sum, force) add into kLanes partial sums, lane l taking the
+// neighbours l, l + kLanes, ... of the list (a block's tail adds zeros), then the lanes in this
+// fixed tree. The order is the source's, so every build (any vector width) and any thread count
+// gives the same bits, and a sum is not one chain of dependent additions.
 inline double lane_sum(const double* p) {
   return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
 }
@@ -798,10 +796,6 @@ void Solver<D>::sort_by_cell(bool accelerations) {
   grid_.set_order_identity();
 }
 
-// Neighbour lists of the particles [b, e) of chunk c: every fluid and boundary particle closer
-// than the support, in memory order. The rows of cells the support ball crosses are collected
-// first, then each row's candidates are tested; the compaction writes every candidate and
-// advances only on a hit (no branch).
 // The distances of up to kSearchBlock particles' lists, as far as they fit: where a particle's
 // did not (a compressed region), its *_at entry is kNone and the density sum computes them.
 template <int D>
@@ -1070,43 +1064,47 @@ void Solver<D>::evaluate(const K& kernel) {
       const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
       Vec accb = Vec::Zero();
       [[maybe_unused]] const double visc_b = visc / (2.0 * rhoi);
-      // the single layer: wall samples in blocks as the fluid neighbours (gather, vectorised
-      // scalars, sums in list order: the bits of a plain loop)
-      for (std::uint32_t tb = 0, cnt = bpr ? 0 : bcnt_[i]; tb < cnt; tb += kBlock) {
-        const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
-        alignas(64) double dx[D][kBlock], r2[kBlock], psi[kBlock], coef[kBlock];
-        [[maybe_unused]] alignas(64) double vx[kBlock];
-        for (std::uint32_t t = 0; t < nt; ++t) {
-          const BoundarySample& bk = bnd_[bb[tb + t]];
+      if (!bpr) {
+        // the single layer: wall samples in blocks as the fluid neighbours (gather, vectorised
+        // scalars, sums in list order: the bits of a plain loop)
+        for (std::uint32_t tb = 0, cnt = bcnt_[i]; tb < cnt; tb += kBlock) {
+          const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb);
+          alignas(64) double dx[D][kBlock], r2[kBlock], psi[kBlock], coef[kBlock];
+          [[maybe_unused]] alignas(64) double vx[kBlock];
+          for (std::uint32_t t = 0; t < nt; ++t) {
+            const BoundarySample& bk = bnd_[bb[tb + t]];
+            const Vec xik = xi - bk.x;
+            for (int d = 0; d < D; ++d) dx[d][t] = xik[d];
+            r2[t] = std::max(xik.squaredNorm(), tiny2);
+            psi[t] = bk.psi;
+            if constexpr (kVisc) vx[t] = vi.dot(xik);
+          }
+          for (std::uint32_t t = 0; t < nt; ++t) {
+            const double r = std::sqrt(r2[t]);
+            const double F = kernel.grad_factor(r, 1.0 / r);
+            // Akinci 2012 eq. 10: the energy-consistent wall term (no mirror factor)
+            double s = -Pi;
+            if constexpr (kVisc) s += visc_b * negative_part(vx[t]) / (r2[t] + eps_h2);
+            coef[t] = psi[t] * s * F;
+          }
+          for (std::uint32_t t = 0; t < nt; ++t)
+            for (int d = 0; d < D; ++d) accb[d] += coef[t] * dx[d][t];
+        }
+      } else {
+        for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t) {
+          const BoundarySample& bk = bnd_[bb[t]];
           const Vec xik = xi - bk.x;
-          for (int d = 0; d < D; ++d) dx[d][t] = xik[d];
-          r2[t] = std::max(xik.squaredNorm(), tiny2);
-          psi[t] = bk.psi;
-          if constexpr (kVisc) vx[t] = vi.dot(xik);
-        }
-        for (std::uint32_t t = 0; t < nt; ++t) {
-          const double r = std::sqrt(r2[t]);
+          const double r2 = std::max(xik.squaredNorm(), tiny2);
+          const double r = std::sqrt(r2);
           const double F = kernel.grad_factor(r, 1.0 / r);
-          double s = -Pi;  // Akinci 2012 eq. 10: the energy-consistent wall term (no mirror factor)
-          if constexpr (kVisc) s += visc_b * negative_part(vx[t]) / (r2[t] + eps_h2);
-          coef[t] = psi[t] * s * F;
+          // lattice walls: Adami 2012 eq. 29 with p_w / rho_w^2 of the sample, and the core
+          // repulsion of a particle pushed into the first wall row (see wall_pressure)
+          double s = -Pi - bpr[bb[t]];
+          const double q = positive_part(1.0 - r * inv_core);
+          accb += (core * q * q / r) * xik;
+          if constexpr (kVisc) s += visc_b * negative_part(vi.dot(xik)) / (r2 + eps_h2);
+          accb += (bk.psi * s * F) * xik;
         }
-        for (std::uint32_t t = 0; t < nt; ++t)
-          for (int d = 0; d < D; ++d) accb[d] += coef[t] * dx[d][t];
-      }
-      for (std::uint32_t t = 0, cnt = bpr ? bcnt_[i] : 0; t < cnt; ++t) {
-        const BoundarySample& bk = bnd_[bb[t]];
-        const Vec xik = xi - bk.x;
-        const double r2 = std::max(xik.squaredNorm(), tiny2);
-        const double r = std::sqrt(r2);
-        const double F = kernel.grad_factor(r, 1.0 / r);
-        // lattice walls: Adami 2012 eq. 29 with p_w / rho_w^2 of the sample, and the core
-        // repulsion of a particle pushed into the first wall row (see wall_pressure)
-        double s = -Pi - bpr[bb[t]];
-        const double q = positive_part(1.0 - r * inv_core);
-        accb += (core * q * q / r) * xik;
-        if constexpr (kVisc) s += visc_b * negative_part(vi.dot(xik)) / (r2 + eps_h2);
-        accb += (bk.psi * s * F) * xik;
       }
       a_[i] = g_ + acc + accb;
     }
