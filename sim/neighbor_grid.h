@@ -25,12 +25,18 @@ class UniformGrid {
   using Vec = VecD<D>;
 
   UniformGrid() = default;
-  // Covers [lo, hi] with cells of size `cell`; at most max_cells cells (else invalid_argument).
-  UniformGrid(const Vec& lo, const Vec& hi, double cell, std::size_t max_cells = 1u << 27)
-      : lo_(lo), cell_(cell), inv_cell_(1.0 / cell) {
+  // Covers [lo, hi] with cells of size `cell`, cut x_split times finer along x (the rows of cells
+  // along x stay contiguous in memory; a finer x ends each row's run of cells nearer the ball);
+  // at most max_cells cells (else invalid_argument).
+  UniformGrid(const Vec& lo, const Vec& hi, double cell, int x_split = 1,
+              std::size_t max_cells = 1u << 27)
+      : lo_(lo) {
+    if (!(x_split >= 1)) throw std::invalid_argument("neighbour grid: x_split must be >= 1");
     std::size_t total = 1;
     for (int d = 0; d < D; ++d) {
-      const double cells = std::ceil((hi[d] - lo[d]) * inv_cell_);
+      cell_[d] = d == 0 ? cell / x_split : cell;
+      inv_cell_[d] = 1.0 / cell_[d];
+      const double cells = std::ceil((hi[d] - lo[d]) * inv_cell_[d]);
       if (!(cells < 1e9)) throw std::invalid_argument("neighbour grid: extent too large");
       dims_[d] = std::max(1, static_cast<int>(cells));
       total *= static_cast<std::size_t>(dims_[d]);
@@ -45,7 +51,7 @@ class UniformGrid {
   std::array<int, D> coords(const Vec& p) const {
     std::array<int, D> c;
     for (int d = 0; d < D; ++d) {
-      const double f = std::floor((p[d] - lo_[d]) * inv_cell_);
+      const double f = std::floor((p[d] - lo_[d]) * inv_cell_[d]);
       c[d] = static_cast<int>(std::clamp(f, 0.0, static_cast<double>(dims_[d] - 1)));
     }
     return c;
@@ -86,42 +92,46 @@ class UniformGrid {
   // rows from a table (the same ranges, a little wider: see prepare_ball).
   template <class F>
   void for_each_range(const Vec& p, double radius, F&& f) const {
-    // in cell units p = cell c + u (u in [0, 1) inside the grid, beyond it outside); the cell at
-    // offset k >= 1 is k - u away, the one at -k is u + k - 1 away (border cells reach out)
+    // in cell units of each axis p = cell c + u (u in [0, 1) inside the grid, beyond it outside);
+    // the cell at offset k >= 1 is k - u cells away, the one at -k is u + k - 1 (border cells
+    // reach out)
     std::array<int, D> c;
     std::array<double, D> u;
     bool interior = radius == ball_radius_;
     for (int d = 0; d < D; ++d) {
-      const double t = (p[d] - lo_[d]) * inv_cell_;
+      const double t = (p[d] - lo_[d]) * inv_cell_[d];
       const double cl = std::clamp(std::floor(t), 0.0, static_cast<double>(dims_[d] - 1));
       c[d] = static_cast<int>(cl);
       u[d] = t - cl;
-      interior &= c[d] >= ball_reach_ && c[d] + ball_reach_ < dims_[d] && u[d] >= 0.0 && u[d] < 1.0;
+      interior &=
+          c[d] >= ball_reach_[d] && c[d] + ball_reach_[d] < dims_[d] && u[d] >= 0.0 && u[d] < 1.0;
     }
     if (interior) {
       int bin = 0;
       for (int d = D - 1; d >= 0; --d)
-        bin = bin * kBallBins + std::min(static_cast<int>(u[d] * kBallBins), kBallBins - 1);
+        bin = bin * ball_bins_[d] +
+              std::min(static_cast<int>(u[d] * ball_bins_[d]), ball_bins_[d] - 1);
       const std::uint32_t* cs = cell_start_.data() + linear(c);
       const BallRow* row = ball_rows_.data() + ball_first_[bin];
       const BallRow* end = ball_rows_.data() + ball_first_[bin + 1];
       for (; row != end; ++row) f(cs[row->first], cs[row->last]);
       return;
     }
-    const double rc = radius * inv_cell_, rc2 = rc * rc, slack = 1e-9;
-    const int reach = static_cast<int>(std::ceil(rc));
+    const double r2 = radius * radius, slack = 1e-9;
+    std::array<int, D> reach;
+    for (int d = 0; d < D; ++d) reach[d] = static_cast<int>(std::ceil(radius * inv_cell_[d]));
     constexpr int kMaxReach = 7;
-    auto gap2 = [&](int d, int k) {
+    auto gap2 = [&](int d, int k) {  // squared, in length units
       const double g = std::max((k > 0 ? k - u[d] : (k < 0 ? u[d] - 1.0 - k : 0.0)) - slack, 0.0);
-      return g * g;
+      return g * g * cell_[d] * cell_[d];
     };
-    // x run of a row: cells c + floor(u - w) .. c + floor(u + w), clamped to the grid; inside the
-    // grid (0 <= u < 1, w <= reach) the floors are truncations of positive numbers
-    const bool inside_x = u[0] >= 0.0 && u[0] < 1.0 && reach <= kMaxReach;
+    // x run of a row: cells c + floor(u - w) .. c + floor(u + w) (w in x cells), clamped to the
+    // grid; inside the grid (0 <= u < 1, w <= reach) the floors are truncations of positive numbers
+    const bool inside_x = u[0] >= 0.0 && u[0] < 1.0 && reach[0] <= kMaxReach;
     const double nx1 = static_cast<double>(dims_[0] - 1);
     const int nxi = dims_[0] - 1, shift = kMaxReach + 1;
     auto row = [&](std::uint32_t base, double rest2) {
-      const double w = std::sqrt(rest2) + slack;
+      const double w = std::sqrt(rest2) * inv_cell_[0] + slack;
       std::uint32_t a, b;
       if (inside_x) {
         a = static_cast<std::uint32_t>(
@@ -135,10 +145,10 @@ class UniformGrid {
       f(cell_start_[base + a], cell_start_[base + b + 1]);
     };
     const std::uint32_t nx = static_cast<std::uint32_t>(dims_[0]);
-    const int y0 = std::max(c[1] - reach, 0), y1 = std::min(c[1] + reach, dims_[1] - 1);
+    const int y0 = std::max(c[1] - reach[1], 0), y1 = std::min(c[1] + reach[1], dims_[1] - 1);
     if constexpr (D == 2) {
       for (int y = y0; y <= y1; ++y) {
-        const double rest = rc2 - gap2(1, y - c[1]);
+        const double rest = r2 - gap2(1, y - c[1]);
         if (rest >= 0.0) row(static_cast<std::uint32_t>(y) * nx, rest);
       }
     } else {
@@ -147,9 +157,10 @@ class UniformGrid {
       if (cached)
         for (int y = y0; y <= y1; ++y) gy2[y - y0] = gap2(1, y - c[1]);
       const std::uint32_t ny = static_cast<std::uint32_t>(dims_[1]);
-      const int z0 = std::max(c[2] - reach, 0), z1 = std::min(c[2] + reach, dims_[2] - 1);
+      const int z0 = std::max(c[2] - reach[D - 1], 0);
+      const int z1 = std::min(c[2] + reach[D - 1], dims_[2] - 1);
       for (int z = z0; z <= z1; ++z) {
-        const double rz = rc2 - gap2(2, z - c[2]);
+        const double rz = r2 - gap2(2, z - c[2]);
         if (rz < 0.0) continue;
         for (int y = y0; y <= y1; ++y) {
           const double rest = rz - (cached ? gy2[y - y0] : gap2(1, y - c[1]));
@@ -159,38 +170,47 @@ class UniformGrid {
     }
   }
 
-  // Tables for queries of `radius` (the solver's support): the cell is cut into kBallBins^D boxes
-  // of the point's position; for each box and each row of cells (dy, dz) within reach, the x run
-  // of cells the ball can cross from anywhere in the box (the slab gaps and the run's ends taken
-  // at the box's near corner), as offsets of the linear cell index. A query then reads its rows
-  // instead of solving for them: a few percent more candidates, none missed.
+  // Tables for queries of `radius` (the solver's support): the cell is cut into boxes of the
+  // point's position (kBallBins per axis, fewer along a split x: a box stays about a quarter of the
+  // unsplit cell); for each box and each row of cells (dy, dz) within reach, the x run of cells
+  // the ball can cross from anywhere in the box (the slab gaps and the run's ends taken at the
+  // box's near corner), as offsets of the linear cell index. A query then reads its rows instead
+  // of solving for them: a few percent more candidates, none missed.
   void prepare_ball(double radius) {
-    const double rc = radius * inv_cell_, rc2 = rc * rc, slack = 1e-9;
-    ball_reach_ = static_cast<int>(std::ceil(rc));
-    if (ball_reach_ > 7) return;  // the general query serves such radii
+    const double r2 = radius * radius, slack = 1e-9;
+    ball_radius_ = -1.0;
+    int boxes = 1;
+    for (int d = 0; d < D; ++d) {
+      ball_reach_[d] = static_cast<int>(std::ceil(radius * inv_cell_[d]));
+      if (ball_reach_[d] > 7) return;  // the general query serves such radii
+      ball_bins_[d] =
+          std::max(1, static_cast<int>(std::lround(kBallBins * cell_[d] / cell_[D - 1])));
+      boxes *= ball_bins_[d];
+    }
     ball_radius_ = radius;
     ball_rows_.clear();
     ball_first_.assign(1, 0);
-    const int r = ball_reach_, nb = kBallBins;
-    const double bw = 1.0 / nb;
-    // the smallest gap from a box [lo, lo + bw) to the slab of cells at offset k
-    auto gap = [&](int k, double lo) {
+    // the smallest gap (length units) from a box [lo, lo + 1 / bins) to the slab at offset k
+    auto gap = [&](int d, int k, double lo) {
+      const double bw = 1.0 / ball_bins_[d];
       const double g = k > 0 ? k - (lo + bw) : (k < 0 ? lo - 1.0 - k : 0.0);
-      return std::max(g - slack, 0.0);
+      return std::max(g - slack, 0.0) * cell_[d];
     };
     const long nx = dims_[0], nxy = D == 3 ? static_cast<long>(dims_[0]) * dims_[1] : 0;
-    const int zr = D == 3 ? r : 0;
-    for (int bin = 0; bin < static_cast<int>(std::pow(nb, D)); ++bin) {
+    const int rx = ball_reach_[0], ry = ball_reach_[1], rz = D == 3 ? ball_reach_[D - 1] : 0;
+    const double bwx = 1.0 / ball_bins_[0];
+    for (int bin = 0; bin < boxes; ++bin) {
       std::array<double, 3> lo{0, 0, 0};
-      for (int d = 0, b = bin; d < D; ++d, b /= nb) lo[d] = (b % nb) * bw;
-      for (int dz = -zr; dz <= zr; ++dz)
-        for (int dy = -r; dy <= r; ++dy) {
-          const double gy = gap(dy, lo[1]), gz = D == 3 ? gap(dz, lo[2]) : 0.0;
-          const double rest = rc2 - gy * gy - gz * gz;
+      for (int d = 0, b = bin; d < D; b /= ball_bins_[d], ++d)
+        lo[d] = (b % ball_bins_[d]) / static_cast<double>(ball_bins_[d]);
+      for (int dz = -rz; dz <= rz; ++dz)
+        for (int dy = -ry; dy <= ry; ++dy) {
+          const double gy = gap(1, dy, lo[1]), gz = D == 3 ? gap(D - 1, dz, lo[2]) : 0.0;
+          const double rest = r2 - gy * gy - gz * gz;
           if (rest < 0.0) continue;
-          const double w = std::sqrt(rest) + slack;
-          const int a = std::max(static_cast<int>(std::floor(lo[0] - w)), -r);
-          const int b = std::min(static_cast<int>(std::floor(lo[0] + bw + w)), r);
+          const double w = std::sqrt(rest) * inv_cell_[0] + slack;
+          const int a = std::max(static_cast<int>(std::floor(lo[0] - w)), -rx);
+          const int b = std::min(static_cast<int>(std::floor(lo[0] + bwx + w)), rx);
           const long base = dz * nxy + dy * nx;
           ball_rows_.push_back(
               {static_cast<std::int32_t>(base + a), static_cast<std::int32_t>(base + b + 1)});
@@ -203,13 +223,14 @@ class UniformGrid {
   // cell within ceil(radius / cell) cells of a point's cell).
   std::vector<std::uint8_t> cells_near(const Vec* pts, std::size_t n, double radius) const {
     std::vector<std::uint8_t> near(cell_count(), 0);
-    const int reach = static_cast<int>(std::ceil(radius * inv_cell_));
+    std::array<int, D> reach;
+    for (int d = 0; d < D; ++d) reach[d] = static_cast<int>(std::ceil(radius * inv_cell_[d]));
     for (std::size_t i = 0; i < n; ++i) {
       const auto c = coords(pts[i]);
       std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
       for (int d = 0; d < D; ++d) {
-        lo[d] = std::max(c[d] - reach, 0);
-        hi[d] = std::min(c[d] + reach, dims_[d] - 1);
+        lo[d] = std::max(c[d] - reach[d], 0);
+        hi[d] = std::min(c[d] + reach[d], dims_[d] - 1);
       }
       for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y)
@@ -245,7 +266,7 @@ class UniformGrid {
   }
 
   Vec lo_ = Vec::Zero();
-  double cell_ = 1.0, inv_cell_ = 1.0;
+  std::array<double, D> cell_{}, inv_cell_{};
   std::array<int, D> dims_{};
   std::vector<std::uint32_t> cell_start_, order_, cell_of_;
   // prepare_ball's tables
@@ -254,7 +275,7 @@ class UniformGrid {
     std::int32_t first, last;  // cell_start_ offsets of the run's begin and end from the cell
   };
   double ball_radius_ = -1.0;
-  int ball_reach_ = 0;
+  std::array<int, D> ball_reach_{}, ball_bins_{};
   std::vector<BallRow> ball_rows_;
   std::vector<std::uint32_t> ball_first_;  // per box: its first row
 };

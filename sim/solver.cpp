@@ -449,11 +449,15 @@ double sound_speed(const Config& c) {
 // Neighbour-grid cell: half the support (rows of the 5^D cells around a particle trimmed to the
 // support ball: 147 candidates for 60 neighbours in 3D, 373 with 3^D cells of the support; see
 // UniformGrid::for_each_range), or the support when the finer grid would hold more than 2^26
-// cells (a tank far larger than its water).
+// cells (a tank far larger than its water). Along x the cells are cut kGridXSplit times finer:
+// a row of cells along x stays one contiguous run of particles, and its ends come nearer the
+// ball (bench_sim's 3D dam break: 155 -> 133 candidates per particle in 21.5 rows, 27.8 -> 26.7
+// eight-wide tests; 4 would need the general query, its reach past the table's 7 cells).
+constexpr int kGridXSplit = 2;
 template <int D>
 double grid_cell(const Config& c) {
   const double support = 2.0 * c.smoothing_ratio * c.spacing;
-  double cells = 1.0;
+  double cells = kGridXSplit;
   for (int d = 0; d < D; ++d)
     cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / (0.5 * support));
   return cells <= static_cast<double>(1u << 26) ? 0.5 * support : support;
@@ -490,7 +494,7 @@ ParticleEstimate estimate_d(const Config& c) {
     generate_boundary<D>(c, support, wall_layer<D>(c).offset,
                          [&](const VecD<D>&, const Side&) { ++e.boundary; });
   const double cell = grid_cell<D>(c);
-  double cells = 1.0;
+  double cells = kGridXSplit;
   for (int d = 0; d < D; ++d)
     cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / cell);
   e.bytes = e.fluid * fluid_bytes<D>(c) +
@@ -540,8 +544,8 @@ Solver<D>::Solver(const Config& config)
   const double support = 2.0 * h_;
   const Vec glo = tank_lo_.array() - support, ghi = tank_hi_.array() + support;
   const double cell = grid_cell<D>(cfg_);
-  grid_ = UniformGrid<D>(glo, ghi, cell);
-  bgrid_ = UniformGrid<D>(glo, ghi, cell);
+  grid_ = UniformGrid<D>(glo, ghi, cell, kGridXSplit);
+  bgrid_ = UniformGrid<D>(glo, ghi, cell, kGridXSplit);
   grid_.prepare_ball(support);
   bgrid_.prepare_ball(support);
 

@@ -14,12 +14,13 @@
 namespace wcsph::sim {
 namespace {
 
+// x_split > 1: the cells cut finer along x (the solver's grid), the same neighbours.
 template <int D>
-void check_against_brute_force(unsigned seed) {
+void check_against_brute_force(unsigned seed, int x_split = 1) {
   using Vec = VecD<D>;
   const double cell = 0.1;
   const Vec lo = Vec::Zero(), hi = Vec::Constant(1.0);
-  UniformGrid<D> grid(lo, hi, cell);
+  UniformGrid<D> grid(lo, hi, cell, x_split);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::uniform_int_distribution<int> cell_idx(0, 10);
@@ -121,6 +122,11 @@ TEST(NeighborGrid, MatchesBruteForce2D) {
 TEST(NeighborGrid, MatchesBruteForce3D) {
   check_against_brute_force<3>(3);
   check_against_brute_force<3>(4);
+}
+TEST(NeighborGrid, MatchesBruteForceWithCellsSplitAlongX) {
+  check_against_brute_force<2>(5, 2);
+  check_against_brute_force<3>(6, 2);
+  check_against_brute_force<3>(7, 3);
 }
 
 TEST(NeighborGrid, RefusesAbsurdCellCounts) {
