@@ -5,6 +5,9 @@
 // Wendland C2: Wendland 1995; Dehnen & Aly 2012 (MNRAS 425) table 1, written with support 2h:
 //   W = A (1 - q/2)^4 (2q + 1), A = 7 / (4 pi h^2) in 2D, 21 / (16 pi h^3) in 3D.
 // grad_factor(r) = (dW/dr) / r, so grad W(x) = grad_factor(|x|) x; finite at r = 0 for both.
+// W and the pair loops' grad_factor(r, 1/r) are templates over the scalar: a vector of eight
+// doubles with the same operators (the solver's AVX-512 force loop) evaluates the same operations
+// in the same order, so its lanes equal the scalar results bitwise.
 #pragma once
 
 #include <algorithm>
@@ -40,10 +43,11 @@ class CubicSplineKernel {
   double support() const { return 2.0 * h_; }
 
   // W = sigma/4 ((2-q)_+^3 - 4 (1-q)_+^3): both branches without a jump.
-  double W(double r) const {
-    const double q = r * inv_h_;
-    const double t1 = positive_part(1.0 - q);
-    const double t2 = positive_part(2.0 - q);
+  template <class T>
+  T W(T r) const {
+    const T q = r * inv_h_;
+    const T t1 = positive_part(1.0 - q);
+    const T t2 = positive_part(2.0 - q);
     return quarter_sigma_ * (t2 * t2 * t2 - 4.0 * t1 * t1 * t1);
   }
 
@@ -58,10 +62,11 @@ class CubicSplineKernel {
 
   // The same for r > 0 given 1/r, without a branch or a division (the pair loops):
   // dW/dq = sigma/4 (12 (1-q)_+^2 - 3 (2-q)_+^2), so (dW/dr)/r = sigma/(4h) (...) / r.
-  double grad_factor(double r, double inv_r) const {
-    const double q = r * inv_h_;
-    const double t1 = positive_part(1.0 - q);
-    const double t2 = positive_part(2.0 - q);
+  template <class T>
+  T grad_factor(T r, T inv_r) const {
+    const T q = r * inv_h_;
+    const T t1 = positive_part(1.0 - q);
+    const T t2 = positive_part(2.0 - q);
     return grad_scale_h_ * (12.0 * t1 * t1 - 3.0 * t2 * t2) * inv_r;
   }
 
@@ -84,19 +89,21 @@ class WendlandC2Kernel {
   double h() const { return h_; }
   double support() const { return 2.0 * h_; }
 
-  double W(double r) const {
-    const double q = r * inv_h_;
-    const double u = positive_part(1.0 - 0.5 * q);
-    const double u2 = u * u;
+  template <class T>
+  T W(T r) const {
+    const T q = r * inv_h_;
+    const T u = positive_part(1.0 - 0.5 * q);
+    const T u2 = u * u;
     return a_ * u2 * u2 * (2.0 * q + 1.0);
   }
 
   // dW/dq = -5 A q u^3, so (dW/dr)/r = -5 A u^3 / h^2.
-  double grad_factor(double r) const {
-    const double u = positive_part(1.0 - 0.5 * r * inv_h_);
+  double grad_factor(double r) const { return grad_factor(r, 0.0); }
+  template <class T>
+  T grad_factor(T r, T /*inv_r*/) const {
+    const T u = positive_part(1.0 - 0.5 * r * inv_h_);
     return grad_scale_ * u * u * u;
   }
-  double grad_factor(double r, double /*inv_r*/) const { return grad_factor(r); }
 
  private:
   double h_, inv_h_, a_, grad_scale_;

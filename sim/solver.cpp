@@ -696,14 +696,69 @@ void Solver<D>::dispatch(F&& f) const {
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
 #define WCSPH_GATHER_AVX512 1
+// Eight doubles with the scalar operators, so the kernels (kernels.h) and the pair formulas below
+// run on a register with the same operations in the same order as on one double (same bits).
+struct V8 {
+  __m512d v;
+};
+inline V8 operator+(V8 a, V8 b) {
+  return {_mm512_add_pd(a.v, b.v)};
+}
+inline V8 operator-(V8 a, V8 b) {
+  return {_mm512_sub_pd(a.v, b.v)};
+}
+inline V8 operator*(V8 a, V8 b) {
+  return {_mm512_mul_pd(a.v, b.v)};
+}
+inline V8 operator/(V8 a, V8 b) {
+  return {_mm512_div_pd(a.v, b.v)};
+}
+inline V8 operator+(double a, V8 b) {
+  return {_mm512_add_pd(_mm512_set1_pd(a), b.v)};
+}
+inline V8 operator-(double a, V8 b) {
+  return {_mm512_sub_pd(_mm512_set1_pd(a), b.v)};
+}
+inline V8 operator*(double a, V8 b) {
+  return {_mm512_mul_pd(_mm512_set1_pd(a), b.v)};
+}
+inline V8 operator/(double a, V8 b) {
+  return {_mm512_div_pd(_mm512_set1_pd(a), b.v)};
+}
+inline V8 operator+(V8 a, double b) {
+  return {_mm512_add_pd(a.v, _mm512_set1_pd(b))};
+}
+inline V8 operator*(V8 a, double b) {
+  return {_mm512_mul_pd(a.v, _mm512_set1_pd(b))};
+}
+inline V8 operator-(V8 a) {
+  return {_mm512_xor_pd(a.v, _mm512_set1_pd(-0.0))};
+}  // as -x
+inline V8 abs(V8 a) {
+  return {_mm512_abs_pd(a.v)};
+}
+// the zero-masked form with a full mask: the plain one trips GCC 12's -Wmaybe-uninitialized
+inline V8 sqrt(V8 a) {
+  return {_mm512_maskz_sqrt_pd(0xFF, a.v)};
+}
+inline V8 positive_part(V8 a) {
+  return 0.5 * (a + abs(a));
+}
+inline V8 negative_part(V8 a) {
+  return 0.5 * (a - abs(a));
+}
+
 // The force loop's gather of eight 3D neighbours: their 64-byte records {x, p/rho^2, v, rho} as
-// eight registers, transposed to one register per field, the pair quantities x_ij, |x_ij|^2 (as
-// (x^2 + y^2) + z^2), p_j/rho_j^2, (v_i - v_j) . x_ij and rho_j stored to dst[0..6] + 0..7, the
-// same operations as the scalar loop (same bits). False, with nothing stored, if a pair is closer
-// than sqrt(tiny2) (the scalar loop gives such pairs their fixed direction).
+// eight registers, transposed to one register per field; the pair quantities x_ij, |x_ij|^2 (as
+// (x^2 + y^2) + z^2), p_j/rho_j^2, (v_i - v_j) . x_ij and rho_j by the scalar loop's operations
+// (same bits). False if a pair is closer than sqrt(tiny2) (the scalar loop gives such pairs their
+// fixed direction).
+struct Gathered8 {
+  V8 dx, dy, dz, r2, pr, vx, rho;
+};
 template <bool kVisc>
 inline bool gather8_avx512(const double* base, const std::uint32_t* nb, const double* xi,
-                           const double* vi, double tiny2, double* const* dst) {
+                           const double* vi, double tiny2, Gathered8& g) {
   __m512d r[8];
   for (int k = 0; k < 8; ++k) r[k] = _mm512_load_pd(base + 8 * static_cast<std::size_t>(nb[k]));
   __m512d t[8], u[8];
@@ -715,10 +770,10 @@ inline bool gather8_avx512(const double* base, const std::uint32_t* nb, const do
   }
   const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
   const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  for (int g = 0; g < 2; ++g)  // records 0-3 (g = 0) and 4-7 (g = 1)
+  for (int h = 0; h < 2; ++h)  // records 0-3 (h = 0) and 4-7 (h = 1)
     for (int k = 0; k < 2; ++k) {
-      u[4 * g + k] = _mm512_permutex2var_pd(t[4 * g + k], lo, t[4 * g + 2 + k]);
-      u[4 * g + 2 + k] = _mm512_permutex2var_pd(t[4 * g + k], hi, t[4 * g + 2 + k]);
+      u[4 * h + k] = _mm512_permutex2var_pd(t[4 * h + k], lo, t[4 * h + 2 + k]);
+      u[4 * h + 2 + k] = _mm512_permutex2var_pd(t[4 * h + k], hi, t[4 * h + 2 + k]);
     }
   // field f of the eight records: u[f % 4] (records 0-3) and u[4 + f % 4] (4-7), 256-bit half f / 4
   __m512d f[8];
@@ -726,25 +781,18 @@ inline bool gather8_avx512(const double* base, const std::uint32_t* nb, const do
     f[k] = _mm512_maskz_shuffle_f64x2(all, u[k], u[4 + k], 0x44);
     f[4 + k] = _mm512_maskz_shuffle_f64x2(all, u[k], u[4 + k], 0xEE);
   }
-  const __m512d dx = _mm512_sub_pd(_mm512_set1_pd(xi[0]), f[0]);
-  const __m512d dy = _mm512_sub_pd(_mm512_set1_pd(xi[1]), f[1]);
-  const __m512d dz = _mm512_sub_pd(_mm512_set1_pd(xi[2]), f[2]);
-  const __m512d q2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
-                                   _mm512_mul_pd(dz, dz));
-  if (_mm512_cmp_pd_mask(q2, _mm512_set1_pd(tiny2), _CMP_LT_OQ)) return false;
-  _mm512_store_pd(dst[0], dx);
-  _mm512_store_pd(dst[1], dy);
-  _mm512_store_pd(dst[2], dz);
-  _mm512_store_pd(dst[3], q2);
-  _mm512_store_pd(dst[4], f[3]);
+  g.dx = {_mm512_sub_pd(_mm512_set1_pd(xi[0]), f[0])};
+  g.dy = {_mm512_sub_pd(_mm512_set1_pd(xi[1]), f[1])};
+  g.dz = {_mm512_sub_pd(_mm512_set1_pd(xi[2]), f[2])};
+  g.r2 = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
+  if (_mm512_cmp_pd_mask(g.r2.v, _mm512_set1_pd(tiny2), _CMP_LT_OQ)) return false;
+  g.pr = {f[3]};
   if constexpr (kVisc) {
-    const __m512d ux = _mm512_sub_pd(_mm512_set1_pd(vi[0]), f[4]);
-    const __m512d uy = _mm512_sub_pd(_mm512_set1_pd(vi[1]), f[5]);
-    const __m512d uz = _mm512_sub_pd(_mm512_set1_pd(vi[2]), f[6]);
-    _mm512_store_pd(dst[5],
-                    _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ux, dx), _mm512_mul_pd(uy, dy)),
-                                  _mm512_mul_pd(uz, dz)));
-    _mm512_store_pd(dst[6], f[7]);
+    const V8 ux{_mm512_sub_pd(_mm512_set1_pd(vi[0]), f[4])};
+    const V8 uy{_mm512_sub_pd(_mm512_set1_pd(vi[1]), f[5])};
+    const V8 uz{_mm512_sub_pd(_mm512_set1_pd(vi[2]), f[6])};
+    g.vx = ux * g.dx + uy * g.dy + uz * g.dz;
+    g.rho = {f[7]};
   }
   return true;
 }
@@ -918,7 +966,23 @@ void Solver<D>::evaluate(const K& kernel) {
           const std::uint32_t fat = d2.fluid_at[i - i0], bat = d2.boundary_at[i - i0];
           const double* fd = fat == DistanceBuffer::kNone ? nullptr : d2.d2 + fat;
           alignas(64) double part[kLanes] = {};
-          for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
+#ifdef WCSPH_GATHER_AVX512
+          const bool in_registers = fd != nullptr && vector_pairs_;
+          if (in_registers) {
+            // eight distances, their kernel values and the lane sums in registers (the same
+            // operations as the loops below; the tail's lanes add zeros)
+            __m512d acc = _mm512_setzero_pd();
+            for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; t += kLanes) {
+              const __mmask8 in = static_cast<__mmask8>(_bzhi_u32(0xFFu, cnt - t));
+              const V8 w = kernel.W(sqrt(V8{_mm512_maskz_loadu_pd(in, fd + t)}));
+              acc = _mm512_add_pd(acc, _mm512_maskz_mov_pd(in, w.v));
+            }
+            _mm512_store_pd(part, acc);
+          }
+#else
+          constexpr bool in_registers = false;
+#endif
+          for (std::uint32_t tb = 0, cnt = in_registers ? 0 : fcnt_[i]; tb < cnt; tb += kBlock) {
             const std::uint32_t nt = std::min<std::uint32_t>(kBlock, cnt - tb), nl = lane_round(nt);
             alignas(64) double w[kBlock];
             if (fd)
@@ -981,7 +1045,8 @@ void Solver<D>::evaluate(const K& kernel) {
       alignas(64) double pa[D][kLanes] = {}, pc[D][kLanes] = {};
 #endif
       const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
-      // blocks of kBlock neighbours: gather into structure-of-arrays (coincident pairs get a
+      // blocks of kBlock neighbours: with AVX-512 (3D) groups of eight gathered, evaluated and
+      // summed in registers; the rest gathered into structure-of-arrays (coincident pairs get a
       // fixed antisymmetric direction), the pair scalars in a loop without gathers or sums that
       // the compiler vectorises, then the lane sums
       for (std::uint32_t tb = 0, cnt = fcnt_[i]; tb < cnt; tb += kBlock) {
@@ -990,13 +1055,27 @@ void Solver<D>::evaluate(const K& kernel) {
         [[maybe_unused]] alignas(64) double vx[kBlock], rhoj[kBlock], w[kBlock];
         std::uint32_t t0 = 0;
 #ifdef WCSPH_GATHER_AVX512
+        // groups of eight in registers: gathered, the pair scalars of the loops below (the same
+        // operations), summed into the lanes
         if constexpr (D == 3) {
           const double* base = reinterpret_cast<const double*>(state_.data());
-          for (; t0 + 8 <= nt; t0 += 8) {
-            double* dst[8] = {dx[0] + t0, dx[1] + t0, dx[2] + t0, r2 + t0,
-                              prj + t0,   vx + t0,    rhoj + t0,  nullptr};
-            if (!gather8_avx512<kVisc>(base, nb + tb + t0, xi.data(), vi.data(), tiny2, dst))
-              break;  // a coincident pair: this block and the rest by the loop below
+          Gathered8 g;
+          for (; vector_pairs_ && t0 + 8 <= nt; t0 += 8) {
+            if (!gather8_avx512<kVisc>(base, nb + tb + t0, xi.data(), vi.data(), tiny2, g))
+              break;  // a coincident pair: this block and the rest by the loops below
+            const V8 r = sqrt(g.r2);
+            const V8 F = kernel.grad_factor(r, 1.0 / r);
+            V8 s = -(Pi + g.pr);
+            if constexpr (kVisc)
+              s = s + visc * negative_part(g.vx) / ((rhoi + g.rho) * (g.r2 + eps_h2));
+            const V8 cf = s * F;
+            const V8 x[3] = {g.dx, g.dy, g.dz};
+            [[maybe_unused]] V8 wr;
+            if constexpr (kSurf) wr = kernel.W(r);
+            for (int d = 0; d < D; ++d) {
+              pa[d] = _mm512_add_pd(pa[d], (cf * x[d]).v);
+              if constexpr (kSurf) pc[d] = _mm512_sub_pd(pc[d], (wr * x[d]).v);
+            }
           }
         }
 #endif
@@ -1015,7 +1094,7 @@ void Solver<D>::evaluate(const K& kernel) {
           if constexpr (kVisc) vx[t] = (vi - sj.v).dot(xij);
           if constexpr (kVisc) rhoj[t] = sj.rho;
         }
-        for (std::uint32_t t = 0; t < nt; ++t) {
+        for (std::uint32_t t = t0; t < nt; ++t) {
           const double r = std::sqrt(r2[t]);
           const double F = kernel.grad_factor(r, 1.0 / r);
           double s = -(Pi + prj[t]);
@@ -1032,7 +1111,7 @@ void Solver<D>::evaluate(const K& kernel) {
           for (int d = 0; d < D; ++d) dx[d][t] = 0.0;
         }
 #ifdef WCSPH_GATHER_AVX512
-        for (std::uint32_t t = 0; t < nl; t += kLanes) {
+        for (std::uint32_t t = t0; t < nl; t += kLanes) {
           const __m512d cf = _mm512_load_pd(coef + t);
           for (int d = 0; d < D; ++d) {
             const __m512d x = _mm512_load_pd(dx[d] + t);
@@ -1042,7 +1121,7 @@ void Solver<D>::evaluate(const K& kernel) {
           }
         }
 #else
-        for (std::uint32_t t = 0; t < nl; t += kLanes)
+        for (std::uint32_t t = t0; t < nl; t += kLanes)
           for (int d = 0; d < D; ++d)
             for (std::uint32_t l = 0; l < kLanes; ++l) {
               pa[d][l] += coef[t + l] * dx[d][t + l];

@@ -21,8 +21,8 @@
 // The interaction loops are templates over the kernel and the set of active terms, so a term
 // that is off costs no pass, no branch and no memory. Each step: sort by cell (cell h), per chunk
 // the neighbour lists then the density, then one fused force pass; the pair loops run in blocks
-// of neighbours the compiler vectorises and sum in list order, so any thread count gives the same
-// bits.
+// of neighbours the compiler vectorises (with AVX-512, groups of eight in registers by the same
+// operations) and sum in a fixed order, so any thread count and any build gives the same bits.
 #pragma once
 
 #include <cstdint>
@@ -82,6 +82,9 @@ class Solver final : public Simulation {
   // Tests only: caps the distances the search hands to the density sum (0: the density sum
   // computes them all from the positions, as it does where a compressed region overflows them).
   void limit_search_distances(std::size_t n) { d2_limit_ = n; }
+  // Tests only: false runs the pair loops' scalar code where an AVX-512 build would evaluate
+  // groups of eight neighbours in registers (the same operations, so the same bits).
+  void vector_pair_loops(bool on) { vector_pairs_ = on; }
 
  private:
   // The search grows its lists by the candidates of a particle and trims them to the hits: an
@@ -171,6 +174,7 @@ class Solver final : public Simulation {
   std::vector<FluidState> state_;
   std::vector<ChunkLists> chunks_;
   std::size_t d2_limit_ = static_cast<std::size_t>(-1);
+  bool vector_pairs_ = true;
   std::vector<double> chunk_search_s_, chunk_total_s_;  // thread seconds per chunk
   std::vector<std::uint32_t> fbeg_, fcnt_, bbeg_, bcnt_;
   std::vector<Vec> scratch_vec_;

@@ -173,6 +173,44 @@ TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
   }
 }
 
+// With AVX-512 the density sum and the 3D force loop evaluate groups of eight neighbours in
+// registers (kernels.h templates on an eight-double type): the scalar loops give the same bits,
+// every term on (viscosity, cohesion, walls, an obstacle), both kernels, 2D and 3D.
+template <int D>
+std::vector<double> state_with_vector_loops(const Config& cfg, bool vector) {
+  auto sim = Simulation::create(cfg);
+  auto& solver = dynamic_cast<Solver<D>&>(*sim);
+  solver.vector_pair_loops(vector);
+  FrameStats st;
+  sim->advance_to(0.03, st);
+  EXPECT_GT(st.steps, 10);
+  std::vector<double> out = solver.densities();
+  for (const auto& x : solver.positions())
+    for (int d = 0; d < D; ++d) out.push_back(x[d]);
+  for (const auto& v : solver.velocities())
+    for (int d = 0; d < D; ++d) out.push_back(v[d]);
+  return out;
+}
+
+TEST(Solver, VectorPairLoopsGiveTheBitsOfTheScalarLoops) {
+  for (KernelType k : {KernelType::kCubicSpline, KernelType::kWendlandC2}) {
+    Config c3 = test::dam_break_3d_all_effects();
+    c3.kernel = k;
+    const auto v3 = state_with_vector_loops<3>(c3, true);
+    EXPECT_TRUE(v3 == state_with_vector_loops<3>(c3, false)) << "3D, kernel " << int(k);
+    Config c2 = test::tank_with_box(2);
+    c2.kernel = k;
+    c2.viscosity = ViscosityParams{0.1};
+    c2.surface_tension = SurfaceTensionParams{0.02};
+    EXPECT_TRUE(state_with_vector_loops<2>(c2, true) == state_with_vector_loops<2>(c2, false))
+        << "2D, kernel " << int(k);
+    // and the comparison sees a change: another viscosity moves the particles
+    Config other = c3;
+    other.viscosity = ViscosityParams{0.11};
+    EXPECT_FALSE(v3 == state_with_vector_loops<3>(other, true));
+  }
+}
+
 TEST(Solver, EstimateMatchesTheCreatedSolver) {
   for (int dim : {2, 3}) {
     const Config cfg = test::tank_with_box(dim);
