@@ -14,6 +14,20 @@
 // along a side wall is not conservative (max speed spikes to 3 % of sqrt(2 g H)); edge / corner
 // volumes refined on the lattice, no gain; a second layer with unequal force / density weights
 // (not conservative), 3.9 %.
+// Also tried on that layer (conservative: the same psi in density and force), not kept, after 2 s:
+// two layers with equal weights: no solution with positive weights gives both fluid rows the full
+// sum and zero net force at uniform pressure (row 1 needs its layer >= 2.13 dx away, where carrying
+// row 1's missing 0.22 % puts 4.2x row 0's missing density into row 0; Wendland C2, 2D alike); the
+// layers giving row 0 both and row 1 its density, 8.4 %. A static head per sample,
+// -psi_k (p_a / rho_a^2 + kappa_k) grad W with kappa_k = 0.52 dx |g| / rho0 on faces looking up
+// (the potential sum_k psi_k kappa_k W), 7.5 %. Concave edge / corner samples scaled 0.80 / 0.71
+// (the two faces' layers both fill the quadrant behind the edge: the edge row starts 3.5 % (corner
+// 9 %) over-dense, kicked at 50-180 g), 8.7 %. What remains: the wall has no tangential force (a
+// flat wall's samples are uniform along it, so no position-only term has one, and Akinci's term is
+// normal), so a row along a side wall lacks the ~20 % of its hydrostatic lift its missing
+// neighbours would give; the water sinks along the side walls (0.05 m/s at the vertical edges at
+// 0.1 s) and the lattice breaks up. The per-pair head term supplies it (measured 3.7 %, max speed
+// 0.67 %; the floor part alone 7.2 %, the side-wall part alone 6.1 % with 5.4 % speed spikes).
 // Lattice walls (WallModel::kAdamiLattice, "solver.wall_model": "adami_lattice"): the fluid
 // lattice continued 2 rows into every wall (each sample its cell's volume, so every fluid row sums
 // the full lattice) and the Adami, Hu & Adams 2012 wall pressure (Shepard average of the fluid
