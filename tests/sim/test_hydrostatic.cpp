@@ -27,7 +27,10 @@
 // normal), so a row along a side wall lacks the ~20 % of its hydrostatic lift its missing
 // neighbours would give; the water sinks along the side walls (0.05 m/s at the vertical edges at
 // 0.1 s) and the lattice breaks up. The per-pair head term supplies it (measured 3.7 %, max speed
-// 0.67 %; the floor part alone 7.2 %, the side-wall part alone 6.1 % with 5.4 % speed spikes).
+// 0.67 %; the floor part alone 7.2 %, the side-wall part alone 6.1 % with 5.4 % speed spikes), but
+// not robustly: unclamped it leaves the 2D tank at 1.01 % of sqrt(2 g H) (limit 1 %); clamped at
+// zero pressure, -(p_a / rho_a^2 - g . x_ak / rho_a)_+, it gives 4.7 % at H/dx 10 but 5.0 % at
+// H/dx 20 (single layer 6.0 %) and with Wendland C2 5.6 % at 4.3 % max speed (1.1 %): not kept.
 // Lattice walls (WallModel::kAdamiLattice, "solver.wall_model": "adami_lattice"): the fluid
 // lattice continued 2 rows into every wall (each sample its cell's volume, so every fluid row sums
 // the full lattice) and the Adami, Hu & Adams 2012 wall pressure (Shepard average of the fluid
