@@ -452,12 +452,14 @@ double sound_speed(const Config& c) {
 // cells (a tank far larger than its water). Along x the cells are cut kGridXSplit times finer:
 // a row of cells along x stays one contiguous run of particles, and its ends come nearer the
 // ball (bench_sim's 3D dam break: 155 -> 133 candidates per particle in 21.5 rows, 27.8 -> 26.7
-// eight-wide tests; 4 would need the general query, its reach past the table's 7 cells).
-constexpr int kGridXSplit = 2;
+// eight-wide tests, 1.01-1.02x; 4 would need the general query, its reach past the table's 7
+// cells). In 2D, whose 5 rows are long, the split measured 0.97x: none.
+template <int D>
+constexpr int kGridXSplit = D == 3 ? 2 : 1;
 template <int D>
 double grid_cell(const Config& c) {
   const double support = 2.0 * c.smoothing_ratio * c.spacing;
-  double cells = kGridXSplit;
+  double cells = kGridXSplit<D>;
   for (int d = 0; d < D; ++d)
     cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / (0.5 * support));
   return cells <= static_cast<double>(1u << 26) ? 0.5 * support : support;
@@ -494,7 +496,7 @@ ParticleEstimate estimate_d(const Config& c) {
     generate_boundary<D>(c, support, wall_layer<D>(c).offset,
                          [&](const VecD<D>&, const Side&) { ++e.boundary; });
   const double cell = grid_cell<D>(c);
-  double cells = kGridXSplit;
+  double cells = kGridXSplit<D>;
   for (int d = 0; d < D; ++d)
     cells *= std::ceil((c.tank.max[d] - c.tank.min[d] + 2 * support) / cell);
   e.bytes = e.fluid * fluid_bytes<D>(c) +
@@ -544,8 +546,8 @@ Solver<D>::Solver(const Config& config)
   const double support = 2.0 * h_;
   const Vec glo = tank_lo_.array() - support, ghi = tank_hi_.array() + support;
   const double cell = grid_cell<D>(cfg_);
-  grid_ = UniformGrid<D>(glo, ghi, cell, kGridXSplit);
-  bgrid_ = UniformGrid<D>(glo, ghi, cell, kGridXSplit);
+  grid_ = UniformGrid<D>(glo, ghi, cell, kGridXSplit<D>);
+  bgrid_ = UniformGrid<D>(glo, ghi, cell, kGridXSplit<D>);
   grid_.prepare_ball(support);
   bgrid_.prepare_ball(support);
 
