@@ -59,7 +59,7 @@ struct StudyPlan {
   bool dam_densities = true;  // summation and continuity
   double dam_end_T = 3.0;     // last T = t sqrt(g/a)
   // 3D dam break, resolution only (empty: skipped)
-  std::vector<int> dam3d_resolutions{10, 20};  // a/dx 40 in 3D: ~20 min here
+  std::vector<int> dam3d_resolutions{10, 20, 40};  // a/dx 40 in 3D: 32k particles, ~30 s here
   // hydrostatic tank (scenes/hydrostatic_2d.json), resolution = H/dx
   int tank_resolution = 40;
   std::vector<int> tank_resolutions{10, 20, 40, 80};
