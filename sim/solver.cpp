@@ -1282,26 +1282,59 @@ void Solver<D>::continuity_rate(const K& kernel) {
   const double m = mass_, eps_h2 = 0.01 * h_ * h_, tiny2 = 1e-12 * h_ * h_;
   const double diff = 2.0 * kDelta * h_ * c_ * m, hyd = rho0_ / (c_ * c_);
   const Vec gh = hyd * g_;
+#ifdef WCSPH_GATHER_AVX512
+  // the records the gather reads, with the velocities of this kick
+  const bool gather = D == 3 && vector_pairs_;
+  if (gather)
+    for_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) state_[i] = {x_[i], pr_[i], v_[i], rho_[i]};
+    });
+#endif
   for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     const ChunkLists& L = chunks_[c];
     for (std::size_t i = b; i < e; ++i) {
       const Vec xi = x_[i], vi = v_[i];
       const double rhoi = rho_[i];
-      double conv = 0.0, dif = 0.0;
+      // lane partial sums (see lane_sum) of the convective and the diffusive rate
+      alignas(64) double pc[kLanes] = {}, pd[kLanes] = {};
       const std::uint32_t* nb = L.fluid.data() + fbeg_[i];
-      for (std::uint32_t t = 0, cnt = fcnt_[i]; t < cnt; ++t) {
+      const std::uint32_t cnt = fcnt_[i];
+      std::uint32_t t = 0;
+#ifdef WCSPH_GATHER_AVX512
+      if constexpr (D == 3) {
+        if (gather) {
+          // groups of eight in registers, the operations of the loop below
+          const double* base = reinterpret_cast<const double*>(state_.data());
+          __m512d ac = _mm512_setzero_pd(), ad = _mm512_setzero_pd();
+          Gathered8 g;
+          for (; t + 8 <= cnt; t += 8) {
+            if (!gather8_avx512<true>(base, nb + t, xi.data(), vi.data(), tiny2, g))
+              break;  // a coincident pair: the rest by the loop below
+            const V8 r = sqrt(g.r2);
+            const V8 F = kernel.grad_factor(r, 1.0 / r);
+            const V8 ghx = gh[0] * g.dx + gh[1] * g.dy + gh[2] * g.dz;
+            ac = _mm512_add_pd(ac, (F * g.vx).v);
+            ad = _mm512_add_pd(ad, (F * g.r2 / (g.r2 + eps_h2) * (rhoi - g.rho - ghx) / g.rho).v);
+          }
+          _mm512_store_pd(pc, ac);
+          _mm512_store_pd(pd, ad);
+        }
+      }
+#endif
+      for (; t < cnt; ++t) {
         const std::uint32_t j = nb[t];
         const Vec xij = xi - x_[j];
         const double r2 = std::max(xij.squaredNorm(), tiny2);
         const double r = std::sqrt(r2);
         const double F = kernel.grad_factor(r, 1.0 / r);  // grad W_ij = F x_ij
-        conv += F * (vi - v_[j]).dot(xij);
-        dif += F * r2 / (r2 + eps_h2) * (rhoi - rho_[j] - gh.dot(xij)) / rho_[j];
+        pc[t % kLanes] += F * (vi - v_[j]).dot(xij);
+        pd[t % kLanes] += F * r2 / (r2 + eps_h2) * (rhoi - rho_[j] - gh.dot(xij)) / rho_[j];
       }
+      const double conv = lane_sum(pc), dif = lane_sum(pd);
       double convb = 0.0;
       const std::uint32_t* bb = L.boundary.data() + bbeg_[i];
-      for (std::uint32_t t = 0, cnt = bcnt_[i]; t < cnt; ++t) {
-        const BoundarySample& bk = bnd_[bb[t]];
+      for (std::uint32_t k = 0, nk = bcnt_[i]; k < nk; ++k) {
+        const BoundarySample& bk = bnd_[bb[k]];
         const Vec xik = xi - bk.x;
         const double r2 = std::max(xik.squaredNorm(), tiny2);
         const double r = std::sqrt(r2);

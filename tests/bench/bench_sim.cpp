@@ -20,8 +20,10 @@ using namespace wcsph::sim;
 enum Effects { kNone = 0, kViscosity = 1, kSurfaceTension = 2, kBoth = 3 };
 
 // 3D dam break: a cube of water (side 0.4 m) against the back wall of a 1.2 x 0.6 x 0.4 m tank.
-Config dam_break_3d(double dx, int effects, WallModel walls) {
+Config dam_break_3d(double dx, int effects, WallModel walls,
+                    DensityMethod density = DensityMethod::kSummation) {
   Config c;
+  c.density = density;
   c.wall_model = walls;
   c.dimension = 3;
   c.spacing = dx;
@@ -36,12 +38,13 @@ Config dam_break_3d(double dx, int effects, WallModel walls) {
   return c;
 }
 
-void run_dam_break_3d(benchmark::State& state, WallModel walls) {
+void run_dam_break_3d(benchmark::State& state, WallModel walls,
+                      DensityMethod density = DensityMethod::kSummation) {
   const int threads = static_cast<int>(state.range(1));
   const int effects = static_cast<int>(state.range(2));
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
   const double dx = 0.4 / std::cbrt(static_cast<double>(state.range(0)));
-  auto sim = Simulation::create(dam_break_3d(dx, effects, walls));
+  auto sim = Simulation::create(dam_break_3d(dx, effects, walls, density));
   // past the first instant, so the column is moving; every iteration simulates the same 2 ms
   // from this state (the same steps and neighbours, whatever the speed: builds compare fairly)
   FrameStats st;
@@ -79,6 +82,11 @@ void BM_DamBreak3DLatticeWalls(benchmark::State& state) {
   run_dam_break_3d(state, WallModel::kAdamiLattice);
 }
 
+// the same with the continuity density (its rate a pass of its own, between kick and drift)
+void BM_DamBreak3DContinuity(benchmark::State& state) {
+  run_dam_break_3d(state, Config{}.wall_model, DensityMethod::kContinuity);
+}
+
 // args: target fluid particles, threads, effects
 BENCHMARK(BM_DamBreak3D)
     ->ArgNames({"n", "threads", "effects"})
@@ -89,6 +97,12 @@ BENCHMARK(BM_DamBreak3D)
     ->Args({50000, 2, kNone})
     ->Args({50000, 2, kSurfaceTension})
     ->Args({50000, 2, kBoth})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_DamBreak3DContinuity)
+    ->ArgNames({"n", "threads", "effects"})
+    ->Args({50000, 1, kViscosity})
+    ->Args({50000, 2, kViscosity})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_DamBreak3DLatticeWalls)

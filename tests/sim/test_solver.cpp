@@ -174,8 +174,9 @@ TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
 }
 
 // With AVX-512 the density sum and the 3D force loop evaluate groups of eight neighbours in
-// registers (kernels.h templates on an eight-double type): the scalar loops give the same bits,
-// every term on (viscosity, cohesion, walls, an obstacle), both kernels, 2D and 3D.
+// registers (kernels.h templates on an eight-double type), and so does the continuity rate: the
+// scalar loops give the same bits, every term on (viscosity, cohesion, walls, an obstacle), both
+// kernels, both density methods, 2D and 3D.
 template <int D>
 std::vector<double> state_with_vector_loops(const Config& cfg, bool vector) {
   auto sim = Simulation::create(cfg);
@@ -204,6 +205,10 @@ TEST(Solver, VectorPairLoopsGiveTheBitsOfTheScalarLoops) {
     c2.surface_tension = SurfaceTensionParams{0.02};
     EXPECT_TRUE(state_with_vector_loops<2>(c2, true) == state_with_vector_loops<2>(c2, false))
         << "2D, kernel " << int(k);
+    Config cont = c3;  // the continuity rate's pair loop too
+    cont.density = DensityMethod::kContinuity;
+    EXPECT_TRUE(state_with_vector_loops<3>(cont, true) == state_with_vector_loops<3>(cont, false))
+        << "3D continuity, kernel " << int(k);
     // and the comparison sees a change: another viscosity moves the particles
     Config other = c3;
     other.viscosity = ViscosityParams{0.11};
