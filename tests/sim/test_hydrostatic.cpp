@@ -5,7 +5,8 @@
 // Single Akinci layer (the default, WallModel::kAkinciLayer): the coarse 3D tank (H/dx = 10)
 // settles with a mean error of 9.2 % (signed +3.8 %; at H/dx = 20 / 30 / 40: 6.0 / 5.3 / 4.9 %, max
 // speed 0.65 / 0.54 / 3.5 % of sqrt(2 g H): alpha 0.3 damps less as h shrinks), so its pressure is
-// only asserted with the lattice walls below. Where it comes from (measured): with c = 10 sqrt(2 g
+// asserted with the continuity density on these walls (3.3 %, test_continuity.cpp) and with the
+// lattice walls below. Where it comes from (measured): with c = 10 sqrt(2 g
 // H) a density error d costs 200 d of rho0 g H. The layer (1.1 dx behind the face) reaches only the
 // wall row: the second row is 2.6 dx from it (support 2.4 dx), so it lacks the row that would lie 2
 // dx below it (on a flat floor at rest the second row sums 0.22 % short of the full lattice,
