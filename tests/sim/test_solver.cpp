@@ -141,22 +141,31 @@ TEST(Solver, ZeroStrengthEffectsGiveTheBitsOfNoEffect) {
   EXPECT_FALSE(same_bytes(a, run_with_threads(some, 2, t)));
 }
 
+// The state (densities, positions, velocities) after t seconds of cfg, the solver first set up by
+// setup(solver) (a test hook).
+template <int D, class Setup>
+std::vector<double> state_after(const Config& cfg, double t, Setup&& setup) {
+  auto sim = Simulation::create(cfg);
+  auto& solver = dynamic_cast<Solver<D>&>(*sim);
+  setup(solver);
+  FrameStats st;
+  sim->advance_to(t, st);
+  EXPECT_GT(st.steps, 10);
+  std::vector<double> out = solver.densities();
+  for (const auto& x : solver.positions())
+    for (int d = 0; d < D; ++d) out.push_back(x[d]);
+  for (const auto& v : solver.velocities())
+    for (int d = 0; d < D; ++d) out.push_back(v[d]);
+  return out;
+}
+
 // The density sum takes the squared distances from the search, and computes them from the
 // positions (the same formula) where a block's did not fit in its buffer: capping the buffer
 // (nothing kept, or part of a block) gives the bits of the uncapped run, 2D and 3D, with walls and
 // an obstacle.
 template <int D>
 std::vector<double> densities_with_distance_limit(const Config& cfg, std::size_t limit) {
-  auto sim = Simulation::create(cfg);
-  auto& solver = dynamic_cast<Solver<D>&>(*sim);
-  solver.limit_search_distances(limit);
-  FrameStats st;
-  sim->advance_to(0.05, st);
-  EXPECT_GT(st.steps, 10);
-  std::vector<double> out = solver.densities();
-  for (const auto& x : solver.positions())
-    for (int d = 0; d < D; ++d) out.push_back(x[d]);
-  return out;
+  return state_after<D>(cfg, 0.05, [&](Solver<D>& s) { s.limit_search_distances(limit); });
 }
 
 TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
@@ -167,7 +176,7 @@ TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
                       : densities_with_distance_limit<2>(cfg, limit);
     };
     const std::vector<double> full = run(static_cast<std::size_t>(-1));
-    // densities and positions, bitwise (vector == compares the doubles exactly)
+    // densities, positions and velocities, bitwise (vector == compares the doubles exactly)
     EXPECT_TRUE(full == run(0)) << dim << "D, nothing kept";
     EXPECT_TRUE(full == run(700)) << dim << "D, part of each block kept";
   }
@@ -179,18 +188,7 @@ TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
 // kernels, both density methods, 2D and 3D.
 template <int D>
 std::vector<double> state_with_vector_loops(const Config& cfg, bool vector) {
-  auto sim = Simulation::create(cfg);
-  auto& solver = dynamic_cast<Solver<D>&>(*sim);
-  solver.vector_pair_loops(vector);
-  FrameStats st;
-  sim->advance_to(0.03, st);
-  EXPECT_GT(st.steps, 10);
-  std::vector<double> out = solver.densities();
-  for (const auto& x : solver.positions())
-    for (int d = 0; d < D; ++d) out.push_back(x[d]);
-  for (const auto& v : solver.velocities())
-    for (int d = 0; d < D; ++d) out.push_back(v[d]);
-  return out;
+  return state_after<D>(cfg, 0.03, [&](Solver<D>& s) { s.vector_pair_loops(vector); });
 }
 
 TEST(Solver, VectorPairLoopsGiveTheBitsOfTheScalarLoops) {
