@@ -733,9 +733,10 @@ inline V8 operator+(V8 a, double b) {
 inline V8 operator*(V8 a, double b) {
   return {_mm512_mul_pd(a.v, _mm512_set1_pd(b))};
 }
+// -x flips the sign bit
 inline V8 operator-(V8 a) {
   return {_mm512_xor_pd(a.v, _mm512_set1_pd(-0.0))};
-}  // as -x
+}
 inline V8 abs(V8 a) {
   return {_mm512_abs_pd(a.v)};
 }
