@@ -5,5 +5,5 @@ if(NOT render_sources)  # the module has no code yet
 endif()
 add_library(render STATIC ${render_sources})
 target_include_directories(render PUBLIC ${PROJECT_SOURCE_DIR})
-# surface/mesh.h is the only surface header render/ sees (the Mesh hand-off type).
-target_link_libraries(render PUBLIC Eigen3::Eigen TBB::tbb embree PNG::PNG PkgConfig::OSMESA)
+# mesh: the Mesh hand-off type; render/ includes no surface/ header.
+target_link_libraries(render PUBLIC mesh Eigen3::Eigen TBB::tbb embree PNG::PNG PkgConfig::OSMESA)

@@ -158,7 +158,7 @@ struct EmbreeRenderer::Impl {
   // Water buffers shared with Embree (padded so that the last element can be read with 16 bytes).
   std::vector<float> water_vertex_buffer;
   std::vector<std::uint32_t> water_index_buffer;
-  const surface::Mesh* water = nullptr;  // valid during render()
+  const Mesh* water = nullptr;  // valid during render()
   bool water_normals = false;
   bool has_water = false;
   Eigen::AlignedBox3f water_box;     // bounds of the water mesh (padded)
@@ -319,7 +319,7 @@ struct EmbreeRenderer::Impl {
   }
 
   // Uploads the water mesh and rebuilds its BVH.
-  void build_water(const surface::Mesh& mesh) {
+  void build_water(const Mesh& mesh) {
     water = &mesh;
     has_water = false;
     const std::size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
@@ -741,7 +741,7 @@ const RenderStats& EmbreeRenderer::last_stats() const {
   return impl_->stats;
 }
 
-ImageF EmbreeRenderer::render(const surface::Mesh& water, std::uint64_t frame_index) {
+ImageF EmbreeRenderer::render(const Mesh& water, std::uint64_t frame_index) {
   Impl& m = *impl_;
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();

@@ -23,10 +23,10 @@
 #include <memory>
 #include <stdexcept>
 
+#include "mesh/mesh.h"
 #include "render/geometry.h"
 #include "render/image.h"
 #include "render/params.h"
-#include "surface/mesh.h"
 
 namespace wcsph::render {
 
@@ -59,7 +59,7 @@ class EmbreeRenderer {
 
   // Linear radiance of one frame (params.width x params.height). The water mesh may be empty.
   // Throws RenderError on an invalid mesh (index out of range) or an Embree error.
-  ImageF render(const surface::Mesh& water, std::uint64_t frame_index);
+  ImageF render(const Mesh& water, std::uint64_t frame_index);
 
   const RenderStats& last_stats() const;
 

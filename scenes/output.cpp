@@ -135,7 +135,7 @@ sim::Snapshot read_particles_ply(const fs::path& path) {
   return s;
 }
 
-void write_mesh_ply(const fs::path& path, const surface::Mesh& mesh) {
+void write_mesh_ply(const fs::path& path, const Mesh& mesh) {
   write_atomic(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\n"
         << "comment wcsph " << version() << " water surface\n"

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "mesh/mesh.h"
 #include "sim/simulation.h"
-#include "surface/mesh.h"
 
 namespace wcsph::scenes {
 
@@ -34,7 +34,7 @@ void write_particles_ply(const std::filesystem::path& path, const sim::Snapshot&
 sim::Snapshot read_particles_ply(const std::filesystem::path& path);
 
 // Binary little-endian PLY: float x y z nx ny nz per vertex, uchar-int index lists per face.
-void write_mesh_ply(const std::filesystem::path& path, const surface::Mesh& mesh);
+void write_mesh_ply(const std::filesystem::path& path, const Mesh& mesh);
 
 // One stats.csv row per frame.
 struct StatsRow {

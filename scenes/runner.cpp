@@ -210,7 +210,7 @@ void FrameLoop::draw(int frame, const sim::Snapshot& s, StatsRow& row) {
   if (!want_mesh && renderer_ == render::Renderer::kNone) return;
   std::vector<Eigen::Vector3f> positions(s.size());
   for (size_t i = 0; i < s.size(); ++i) positions[i] = Eigen::Vector3f(s.x[i], s.y[i], s.z[i]);
-  surface::Mesh mesh;
+  Mesh mesh;
   if (want_mesh) {
     const auto t0 = Clock::now();
     surface::ParticleInput input{positions, s.density, static_cast<float>(scene_.particle_mass()),

@@ -261,7 +261,7 @@ StudyRow run_surface(const std::vector<Eigen::Vector3f>& ball, double dx, double
   p.method = method;
   p.cell_ratio = cell_ratio;
   double best = std::numeric_limits<double>::infinity();
-  surface::Mesh mesh;
+  Mesh mesh;
   for (int r = 0; r < std::max(1, repeats); ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     mesh = surface::reconstruct(in, p);
@@ -422,7 +422,7 @@ std::vector<std::pair<double, double>> read_front_data(const std::string& path) 
   return sim::parse_front_rows(in, path);
 }
 
-double mesh_volume(const surface::Mesh& mesh) {
+double mesh_volume(const Mesh& mesh) {
   double v = 0.0;
   for (const auto& t : mesh.triangles) {
     const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();

@@ -24,9 +24,9 @@
 #include <string>
 #include <vector>
 
+#include "mesh/mesh.h"
 #include "sim/measure.h"  // surge_front, parse_front_rows
 #include "sim/simulation.h"
-#include "surface/mesh.h"
 #include "surface/params.h"
 
 namespace wcsph::scenes {
@@ -103,7 +103,7 @@ const std::vector<std::string>& study_columns();
 std::vector<std::pair<double, double>> read_front_data(const std::string& path);
 
 // Signed volume enclosed by a closed, outward-wound mesh (divergence theorem).
-double mesh_volume(const surface::Mesh& mesh);
+double mesh_volume(const Mesh& mesh);
 
 // Marks pareto = 1 on the rows of each study that no other row of that study dominates
 // (wall_seconds and error both no larger, one smaller).

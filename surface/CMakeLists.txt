@@ -5,6 +5,6 @@ if(NOT surface_sources)  # the module has no code yet
 endif()
 add_library(surface STATIC ${surface_sources})
 target_include_directories(surface PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(surface PUBLIC Eigen3::Eigen TBB::tbb)
+target_link_libraries(surface PUBLIC mesh Eigen3::Eigen TBB::tbb)
 # sqrt without errno: lets the kernel loops vectorize (no semantic change for valid inputs)
 target_compile_options(surface PRIVATE -fno-math-errno)

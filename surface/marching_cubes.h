@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "mesh/mesh.h"
 #include "surface/field.h"
-#include "surface/mesh.h"
 
 namespace wcsph::surface::detail {
 

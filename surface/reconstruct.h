@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <span>
 
-#include "surface/mesh.h"
+#include "mesh/mesh.h"
 #include "surface/params.h"
 
 namespace wcsph::surface {

@@ -52,9 +52,9 @@ float depth(float x, float z) {
   return std::max(h, 0.012f);
 }
 
-wcsph::surface::Mesh dam_break_mesh(int nx, int nz) {
+wcsph::Mesh dam_break_mesh(int nx, int nz) {
   const float x_lo = 0.003f, x_hi = 1.12f, z_lo = 0.003f, z_hi = 0.447f, y_bot = 0.002f;
-  wcsph::surface::Mesh m;
+  wcsph::Mesh m;
   auto grid = [&](int i, int j) {
     const float x = x_lo + (x_hi - x_lo) * static_cast<float>(i) / static_cast<float>(nx);
     const float z = z_lo + (z_hi - z_lo) * static_cast<float>(j) / static_cast<float>(nz);

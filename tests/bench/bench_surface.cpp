@@ -15,7 +15,7 @@
 
 namespace {
 
-using wcsph::surface::Mesh;
+using wcsph::Mesh;
 using wcsph::surface::Method;
 using wcsph::surface::Params;
 using wcsph::surface::ParticleInput;

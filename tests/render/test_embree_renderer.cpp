@@ -19,7 +19,7 @@ using Vec3 = Eigen::Vector3f;
 
 // Icosphere of the given radius: `levels` midpoint subdivisions of an icosahedron, triangles
 // counter-clockwise seen from outside, normals radial.
-surface::Mesh icosphere(const Vec3& centre, float radius, int levels) {
+Mesh icosphere(const Vec3& centre, float radius, int levels) {
   const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
   std::vector<Vec3> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
                          {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
@@ -50,7 +50,7 @@ surface::Mesh icosphere(const Vec3& centre, float radius, int levels) {
     }
     f = std::move(g);
   }
-  surface::Mesh m;
+  Mesh m;
   for (const auto& p : v) {
     m.vertices.push_back(centre + radius * p);
     m.normals.push_back(p);
@@ -64,8 +64,8 @@ surface::Mesh icosphere(const Vec3& centre, float radius, int levels) {
 }
 
 // Axis-aligned box with per-face vertices and outward face normals.
-surface::Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
-  surface::Mesh m;
+Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
+  Mesh m;
   for (int axis = 0; axis < 3; ++axis)
     for (int side = 0; side < 2; ++side) {
       const int u = (axis + 1) % 3, w = (axis + 2) % 3;
@@ -127,7 +127,7 @@ TEST(EmbreeRenderer, WaterBallShowsTheCheckerInverted) {
   TopDown scene(128, 96, 1);
   ASSERT_NEAR(scene.cell, 2.0f / 12.0f, 1e-6f);
   EmbreeRenderer renderer(scene.geometry, scene.params);
-  const ImageF direct = renderer.render(surface::Mesh{}, 0);
+  const ImageF direct = renderer.render(Mesh{}, 0);
   // Ball radius R, centre 4R above the floor: beyond the focal length (2R from the centre for
   // n = 4/3), so the ball lens forms an inverted image of the floor.
   const float r = 0.2f;
@@ -148,7 +148,7 @@ TEST(EmbreeRenderer, ClockwiseWindingWithOutwardNormalsIsUnderstood) {
   // Same inverted image when the mesh is wound the other way but its normals point outwards.
   TopDown scene(128, 96, 1);
   EmbreeRenderer renderer(scene.geometry, scene.params);
-  surface::Mesh ball = icosphere(Vec3(0.5f * scene.cell, 0.8f, 0), 0.2f, 4);
+  Mesh ball = icosphere(Vec3(0.5f * scene.cell, 0.8f, 0), 0.2f, 4);
   for (auto& t : ball.triangles) std::swap(t[1], t[2]);
   const ImageF img = renderer.render(ball, 0);
   const int cy = scene.params.height / 2;
@@ -189,7 +189,7 @@ TEST(EmbreeRenderer, LowWaterBallShowsTheCheckerUpright) {
 TEST(EmbreeRenderer, ByteIdenticalWithOneAndTwoThreads) {
   TopDown scene(96, 64, 4);
   const float r = 0.2f;
-  const surface::Mesh ball = icosphere(Vec3(0.5f * scene.cell, 4 * r, 0), r, 4);
+  const Mesh ball = icosphere(Vec3(0.5f * scene.cell, 4 * r, 0), r, 4);
   auto render_with = [&](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     EmbreeRenderer renderer(scene.geometry, scene.params);
@@ -205,9 +205,9 @@ TEST(EmbreeRenderer, ByteIdenticalWithOneAndTwoThreads) {
 TEST(EmbreeRenderer, AntiAliasingSamplesDependOnTheFrameIndex) {
   TopDown scene(64, 48, 2);
   EmbreeRenderer renderer(scene.geometry, scene.params);
-  const ImageF a = renderer.render(surface::Mesh{}, 1);
-  const ImageF b = renderer.render(surface::Mesh{}, 1);
-  const ImageF c = renderer.render(surface::Mesh{}, 2);
+  const ImageF a = renderer.render(Mesh{}, 1);
+  const ImageF b = renderer.render(Mesh{}, 1);
+  const ImageF c = renderer.render(Mesh{}, 2);
   EXPECT_EQ(a.rgb, b.rgb);  // same frame, same samples
   EXPECT_NE(a.rgb, c.rgb);  // jitter differs on the checker edges
 }
@@ -256,7 +256,7 @@ TEST(EmbreeRenderer, NearWallsDoNotHideTheWater) {
   params.camera = default_camera(geometry, 96.0f / 54.0f);
   EmbreeRenderer renderer(geometry, params);
   const Vec3 centre(0.8f, 0.2f, 0.3f);
-  const ImageF empty = renderer.render(surface::Mesh{}, 0);
+  const ImageF empty = renderer.render(Mesh{}, 0);
   const ImageF ball = renderer.render(icosphere(centre, 0.15f, 3), 0);
   const Camera cam(params.camera, params.width, params.height);
   float px, py, depth;
@@ -284,7 +284,7 @@ TEST(EmbreeRenderer, WallsAreLitByTheSky) {
   params.camera.look_at = Vec3(0.6f, 0.2f, 0.2f);
   params.sun_direction = Vec3(0, -1, 0);
   EmbreeRenderer renderer(geometry, params);
-  const ImageF img = renderer.render(surface::Mesh{}, 0);
+  const ImageF img = renderer.render(Mesh{}, 0);
   const Camera cam(params.camera, params.width, params.height);
   auto lum_at = [&](const Vec3& p) {
     float px, py, depth;
@@ -316,7 +316,7 @@ TEST(EmbreeRenderer, WallsCastSunShadowsOnTheFloor) {
   params.camera.fov_deg = 50.0f;
   params.sun_direction = Vec3(1, 1, 0);
   EmbreeRenderer renderer(geometry, params);
-  const ImageF img = renderer.render(surface::Mesh{}, 0);
+  const ImageF img = renderer.render(Mesh{}, 0);
   const Camera cam(params.camera, params.width, params.height);
   auto lum_at = [&](const Vec3& p) {
     float px, py, depth;
@@ -343,7 +343,7 @@ TEST(EmbreeRenderer, DistantGroundGridDoesNotFlicker) {
   params.sun_direction = Vec3(0, -1, 0);  // sky light only: isolate the texture
   params.camera.look_at = Vec3(0.1f, 0.0f, -10.0f);
   EmbreeRenderer renderer(geometry, params);
-  const ImageF a = renderer.render(surface::Mesh{}, 1), b = renderer.render(surface::Mesh{}, 2);
+  const ImageF a = renderer.render(Mesh{}, 1), b = renderer.render(Mesh{}, 2);
   const Camera cam(params.camera, params.width, params.height);
   float px, depth, py_far, py_near;
   ASSERT_TRUE(cam.project(Vec3(0.1f, 0.0f, -10.0f), px, py_far, depth));  // below the horizon
@@ -371,11 +371,11 @@ TEST(EmbreeRenderer, DepthCapStopsPaths) {
 TEST(EmbreeRenderer, RejectsBadMeshesAndParameters) {
   TopDown scene(32, 24, 1);
   EmbreeRenderer renderer(scene.geometry, scene.params);
-  surface::Mesh bad = icosphere(Vec3(0, 0.5f, 0), 0.2f, 1);
+  Mesh bad = icosphere(Vec3(0, 0.5f, 0), 0.2f, 1);
   bad.triangles[3][1] = static_cast<std::uint32_t>(bad.vertices.size());
   EXPECT_THROW(renderer.render(bad, 0), RenderError);
   // The renderer still works after the error; normals are optional.
-  surface::Mesh flat = icosphere(Vec3(0, 0.5f, 0), 0.2f, 1);
+  Mesh flat = icosphere(Vec3(0, 0.5f, 0), 0.2f, 1);
   flat.normals.clear();
   const ImageF img = renderer.render(flat, 0);
   for (float v : img.rgb) ASSERT_TRUE(std::isfinite(v));

@@ -32,7 +32,7 @@ std::vector<std::string> split(const std::string& line) {
 
 TEST(Study, MeshVolumeOfUnitCube) {
   // 8 corners of [1, 2]^3 (off the origin, so the divergence-theorem sum is not trivially 0)
-  surface::Mesh m;
+  Mesh m;
   for (int i = 0; i < 8; ++i)
     m.vertices.emplace_back(1.0f + (i & 1), 1.0f + ((i >> 1) & 1), 1.0f + ((i >> 2) & 1));
   // outward counter-clockwise faces

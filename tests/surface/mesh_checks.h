@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "surface/mesh.h"
+#include "mesh/mesh.h"
 
 namespace wcsph::surface::test {
 

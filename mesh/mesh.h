@@ -1,4 +1,5 @@
-// The hand-off type between surface reconstruction and rendering: an indexed triangle mesh.
+// The hand-off type between surface reconstruction and rendering: an indexed triangle mesh. It
+// lives apart from both, so render/ depends on the type and not on the surface library.
 #pragma once
 
 #include <Eigen/Core>
@@ -6,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace wcsph::surface {
+namespace wcsph {
 
 struct Mesh {
   std::vector<Eigen::Vector3f> vertices;
@@ -16,4 +17,4 @@ struct Mesh {
   bool empty() const { return triangles.empty(); }
 };
 
-}  // namespace wcsph::surface
+}  // namespace wcsph
