@@ -71,6 +71,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(sim)
 add_subdirectory(mesh)
 add_subdirectory(surface)
+add_subdirectory(validation)
 add_subdirectory(render)
 add_subdirectory(scenes)
 

@@ -26,6 +26,11 @@
 #include "scenes/output.h"
 #include "scenes/scene.h"
 #include "surface/reconstruct.h"
+#include "validation/front_rms.h"
+#include "validation/hydrostatic_error.h"
+#include "validation/lattice_shapes.h"
+#include "validation/mesh_volume.h"
+#include "validation/surge_front.h"
 
 extern char** environ;
 
@@ -33,8 +38,6 @@ namespace wcsph::scenes {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr double kFrontTMin = 0.4, kFrontTMax = 3.0;
 
 std::string num(double v) {
   std::ostringstream o;
@@ -151,18 +154,19 @@ double max_compression(const sim::Snapshot& s, double rho0) {
   return m;
 }
 
-StudyRow run_dam_break(const sim::Config& cfg, const std::vector<std::pair<double, double>>& data,
+StudyRow run_dam_break(const sim::Config& cfg, const std::vector<validation::FrontPoint>& data,
                        double end_T) {
   const double a = cfg.fluid_blocks.at(0).max[0] - cfg.fluid_blocks.at(0).min[0];
   const double g = cfg.gravity.norm();
   const double tscale = std::sqrt(a / g);
-  // sample times: the data points in range and every 0.1 in T
-  std::vector<std::pair<double, int>> samples;  // T, data index (-1: none)
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    const double T = data[i].first;
-    if (T >= kFrontTMin && T <= kFrontTMax && T <= end_T)
-      samples.emplace_back(T, static_cast<int>(i));
-  }
+  const std::vector<validation::FrontPoint> reference = validation::front_window(
+      data, validation::kFrontTMin, std::min(validation::kFrontTMax, end_T));
+  if (reference.empty())
+    throw std::runtime_error("no Martin & Moyce data point with T in [0.4, 3.0]");
+  // sample times: the reference points and every 0.1 in T
+  std::vector<std::pair<double, int>> samples;  // T, reference index (-1: none)
+  for (std::size_t i = 0; i < reference.size(); ++i)
+    samples.emplace_back(reference[i].T, static_cast<int>(i));
   for (int i = 1; 0.1 * i <= end_T + 1e-9; ++i) samples.emplace_back(0.1 * i, -1);
   std::sort(samples.begin(), samples.end());
 
@@ -172,8 +176,7 @@ StudyRow run_dam_break(const sim::Config& cfg, const std::vector<std::pair<doubl
   row.particles = sim->fluid_count();
   row.speed_of_sound = sim->speed_of_sound();
   const double r = 2.0 * sim->smoothing_length();
-  double sum2 = 0.0, sum = 0.0;
-  int n = 0;
+  std::vector<double> z_sim(reference.size());
   sim::FrameStats st;
   for (const auto& [T, idx] : samples) {
     const double t = T * tscale;
@@ -187,18 +190,12 @@ StudyRow run_dam_break(const sim::Config& cfg, const std::vector<std::pair<doubl
     row.max_speed = std::max(row.max_speed, st.max_speed);
     const sim::Snapshot s = sim->snapshot();
     row.max_compression = std::max(row.max_compression, max_compression(s, cfg.rest_density));
-    if (idx >= 0) {
-      const double Z = data[idx].second;
-      const double rel = (surge_front(s, r) / a - Z) / Z;
-      sum2 += rel * rel;
-      sum += rel;
-      ++n;
-    }
+    if (idx >= 0) z_sim[idx] = validation::surge_front(s, r) / a;
   }
-  if (n == 0) throw std::runtime_error("no Martin & Moyce data point with T in [0.4, 3.0]");
+  const validation::FrontRms fit = validation::front_rms(reference, z_sim);
   row.error_metric = "front_rms";
-  row.error = std::sqrt(sum2 / n);
-  row.error_signed = sum / n;
+  row.error = fit.rms;
+  row.error_signed = fit.mean;
   return row;
 }
 
@@ -220,34 +217,13 @@ StudyRow run_tank(const sim::Config& cfg, double settle) {
     row.max_compression = std::max(row.max_compression, max_compression(sim->snapshot(), rho0));
   }
   row.max_speed = st.max_speed;  // residual, at the end
-  const sim::Snapshot s = sim->snapshot();
-  double err = 0.0, bias = 0.0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.y[i] > f.min[1] + H - 2.0 * cfg.spacing) continue;  // below the top two layers
-    const double d = s.pressure[i] - rho0 * g * (f.min[1] + H - s.y[i]);
-    err += std::abs(d);
-    bias += d;
-    ++n;
-  }
-  if (n == 0) throw std::runtime_error("no particle below the top two layers");
+  const validation::StillWater water{f.min[1], H, rho0, g,
+                                     validation::kHydrostaticSkipLayers * cfg.spacing};
+  const validation::HydrostaticError e = validation::hydrostatic_error(sim->snapshot(), water);
   row.error_metric = "pressure_error";
-  row.error = err / static_cast<double>(n) / (rho0 * g * H);
-  row.error_signed = bias / static_cast<double>(n) / (rho0 * g * H);
+  row.error = e.mean_abs;
+  row.error_signed = e.mean_signed;
   return row;
-}
-
-// Lattice ball: points (i + 1/2) dx within R of the origin; its volume is N dx^3.
-std::vector<Eigen::Vector3f> lattice_ball(double radius_cells, double dx) {
-  std::vector<Eigen::Vector3f> p;
-  const int n = static_cast<int>(std::ceil(radius_cells)) + 1;
-  for (int k = -n; k < n; ++k)
-    for (int j = -n; j < n; ++j)
-      for (int i = -n; i < n; ++i) {
-        const Eigen::Vector3d x((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx);
-        if (x.norm() < radius_cells * dx) p.push_back(x.cast<float>());
-      }
-  return p;
 }
 
 StudyRow run_surface(const std::vector<Eigen::Vector3f>& ball, double dx, double radius_cells,
@@ -277,7 +253,7 @@ StudyRow run_surface(const std::vector<Eigen::Vector3f>& ball, double dx, double
   row.wall_seconds = best;
   row.particle_steps_per_second = best > 0.0 ? static_cast<double>(ball.size()) / best : 0.0;
   row.error_metric = "volume_error";
-  row.error_signed = (mesh_volume(mesh) - exact) / exact;
+  row.error_signed = (validation::mesh_volume(mesh) - exact) / exact;
   row.error = std::abs(row.error_signed);
   return row;
 }
@@ -416,23 +392,6 @@ const std::vector<std::string>& study_columns() {
   return c;
 }
 
-std::vector<std::pair<double, double>> read_front_data(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the Martin & Moyce front data");
-  return sim::parse_front_rows(in, path);
-}
-
-double mesh_volume(const Mesh& mesh) {
-  double v = 0.0;
-  for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
-    const Eigen::Vector3d b = mesh.vertices[t[1]].cast<double>();
-    const Eigen::Vector3d c = mesh.vertices[t[2]].cast<double>();
-    v += a.dot(b.cross(c));
-  }
-  return v / 6.0;
-}
-
 void mark_pareto(std::vector<StudyRow>& rows) {
   for (auto& r : rows) {
     r.pareto = 1;
@@ -449,7 +408,7 @@ void mark_pareto(std::vector<StudyRow>& rows) {
 }
 
 StudyResult run_study_plan(const StudyPlan& plan, const std::string& scenes_dir,
-                           const std::vector<std::pair<double, double>>& front_data,
+                           const std::vector<validation::FrontPoint>& front_data,
                            std::ostream& log) {
   StudyResult out;
   const Scene dam = load_scene(fs::path(scenes_dir) / "dam_break_2d.json");
@@ -501,7 +460,7 @@ StudyResult run_study_plan(const StudyPlan& plan, const std::string& scenes_dir,
 
   if (!plan.cell_ratios.empty()) {
     const double dx = 0.01;
-    const auto ball = lattice_ball(plan.ball_radius, dx);
+    const auto ball = validation::lattice_ball(plan.ball_radius, dx);
     log << "Surface: lattice ball R = " << plan.ball_radius << " dx, " << ball.size()
         << " particles" << std::endl;
     std::vector<surface::Method> methods{surface::Method::kIsotropic};
@@ -690,9 +649,9 @@ int run_study(const StudyArgs& args, std::ostream& log) {
   const std::string ref = args.reference.empty()
                               ? scenes_dir + "/../tests/data/martin_moyce_1952_square_front.csv"
                               : args.reference;
-  std::vector<std::pair<double, double>> data;
+  std::vector<validation::FrontPoint> data;
   try {
-    data = read_front_data(ref);
+    data = validation::read_front_table(ref);
   } catch (const std::exception& e) {
     log << "error: " << e.what() << std::endl;
     return 2;

@@ -24,10 +24,9 @@
 #include <string>
 #include <vector>
 
-#include "mesh/mesh.h"
-#include "sim/measure.h"  // surge_front, parse_front_rows
 #include "sim/simulation.h"
 #include "surface/params.h"
+#include "validation/front_rms.h"
 
 namespace wcsph::scenes {
 
@@ -99,12 +98,6 @@ struct StudyRow {
 };
 const std::vector<std::string>& study_columns();
 
-// Martin & Moyce (T, Z) rows of a CSV with '#' comments and a header. Throws std::runtime_error.
-std::vector<std::pair<double, double>> read_front_data(const std::string& path);
-
-// Signed volume enclosed by a closed, outward-wound mesh (divergence theorem).
-double mesh_volume(const Mesh& mesh);
-
 // Marks pareto = 1 on the rows of each study that no other row of that study dominates
 // (wall_seconds and error both no larger, one smaller).
 void mark_pareto(std::vector<StudyRow>& rows);
@@ -121,7 +114,7 @@ struct StudyResult {
 
 // Runs the plan. Scene files are read from scenes_dir. Throws SceneError on missing scenes.
 StudyResult run_study_plan(const StudyPlan& plan, const std::string& scenes_dir,
-                           const std::vector<std::pair<double, double>>& front_data,
+                           const std::vector<validation::FrontPoint>& front_data,
                            std::ostream& log);
 
 // study.csv (temp + rename). Throws std::runtime_error on I/O errors.

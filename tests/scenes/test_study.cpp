@@ -1,8 +1,8 @@
-// `wcsph study` (issue 10): the metrics' building blocks against analytic cases, and a reduced
-// study (smaller than --quick: a/dx 10 and 20, sound factor 5 and 20 at a/dx 10, a 0.2 s tank, a
-// ball of radius 5 dx) whose CSV must have every column and finite values, with the physical
-// trends: finer resolution lowers the front error, a larger sound factor lowers the compression
-// and costs more steps.
+// `wcsph study`: the Pareto marking, bad input, and a reduced study (smaller than --quick: a/dx
+// 10 and 20, sound factor 5 and 20 at a/dx 10, a 0.2 s tank, a ball of radius 5 dx) whose CSV
+// must have every column and finite values, with the physical trends: finer resolution lowers the
+// front error, a larger sound factor lowers the compression and costs more steps. The measures
+// themselves are tested in tests/validation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,37 +30,6 @@ std::vector<std::string> split(const std::string& line) {
   return f;
 }
 
-TEST(Study, MeshVolumeOfUnitCube) {
-  // 8 corners of [1, 2]^3 (off the origin, so the divergence-theorem sum is not trivially 0)
-  Mesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back(1.0f + (i & 1), 1.0f + ((i >> 1) & 1), 1.0f + ((i >> 2) & 1));
-  // outward counter-clockwise faces
-  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                       {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : q) {
-    m.triangles.push_back({std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
-    m.triangles.push_back({std::uint32_t(f[0]), std::uint32_t(f[2]), std::uint32_t(f[3])});
-  }
-  EXPECT_NEAR(mesh_volume(m), 1.0, 1e-12);
-  for (auto& t : m.triangles) std::swap(t[1], t[2]);  // inward winding
-  EXPECT_NEAR(mesh_volume(m), -1.0, 1e-12);
-}
-
-TEST(Study, SurgeFrontIgnoresALoneDroplet) {
-  sim::Snapshot s;
-  auto add = [&](float x, float y) {
-    s.x.push_back(x);
-    s.y.push_back(y);
-    s.z.push_back(0.0f);
-  };
-  for (int i = 0; i < 5; ++i) add(0.1f * i, 0.0f);  // a row, spacing 0.1
-  add(2.0f, 0.0f);                                  // a droplet far ahead
-  EXPECT_FLOAT_EQ(static_cast<float>(surge_front(s, 0.15)), 0.4f);
-  add(2.1f, 0.05f);  // a second droplet next to the first: now they are the front
-  EXPECT_FLOAT_EQ(static_cast<float>(surge_front(s, 0.15)), 2.1f);
-}
-
 TEST(Study, ParetoFrontIsTheNonDominatedRuns) {
   std::vector<StudyRow> rows(5);
   const double t[5] = {1, 2, 3, 4, 2.5}, e[5] = {0.5, 0.3, 0.35, 0.1, 0.3};
@@ -83,11 +52,7 @@ TEST(Study, ParetoFrontIsTheNonDominatedRuns) {
   EXPECT_EQ(rows[5].pareto, 1);
 }
 
-TEST(Study, ReadsTheReferenceDataAndRejectsBadInput) {
-  const auto d = read_front_data(kData);
-  ASSERT_GE(d.size(), 15u);
-  EXPECT_DOUBLE_EQ(d.front().first, 0.43);
-  EXPECT_DOUBLE_EQ(d.front().second, 1.11);
+TEST(Study, AMissingReferenceTableIsBadInput) {
   std::ostringstream log;
   StudyArgs args;
   args.reference = kData + ".missing";
@@ -114,7 +79,8 @@ TEST(Study, ReducedStudyWritesFiniteCsvWithSaneTrends) {
   p.cell_ratios = {1.0, 0.5};
   p.surface_repeats = 1;
   std::ostringstream log;
-  const StudyResult res = run_study_plan(p, WCSPH_SCENES_DIR, read_front_data(kData), log);
+  const StudyResult res =
+      run_study_plan(p, WCSPH_SCENES_DIR, validation::read_front_table(kData), log);
   std::printf("%s", log.str().c_str());
   ASSERT_TRUE(res.failures.empty()) << res.failures.front().message;
 

@@ -13,8 +13,10 @@
 #include <utility>
 #include <vector>
 
-#include "sim/measure.h"
 #include "sim/simulation.h"
+#include "validation/front_rms.h"
+#include "validation/hydrostatic_error.h"
+#include "validation/surge_front.h"
 
 namespace wcsph::sim::test {
 
@@ -87,45 +89,32 @@ inline Config dam_break_3d_all_effects() {
   return c;
 }
 
-// Front of a surge: sim::surge_front (the definition `wcsph study` uses too).
-inline double front_x(const Snapshot& s, double r) {
-  return surge_front(s, r);
-}
-
-// T,Z rows of the Martin & Moyce CSV (sim::parse_front_rows: the reader `wcsph study` uses).
-inline std::vector<std::pair<double, double>> read_tz_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  return parse_front_rows(in, path);
-}
-
-// Martin & Moyce comparison: advances sim through the data points with T = t sqrt(g/a) in
-// [0.4, 3.0] (a = kMartinMoyceA), printing each; the RMS of (Z_sim - Z_exp) / Z_exp, the points
-// used, the particles put back and the largest |rho/rho0 - 1| seen at the points.
+// Martin & Moyce comparison: advances sim through the reference points in the front window
+// (validation::front_window, a = kMartinMoyceA), printing each; the RMS of (Z_sim - Z_exp) / Z_exp,
+// the points used, the particles put back and the largest |rho/rho0 - 1| seen at the points.
 struct FrontFit {
   double rms = 0.0, max_density_error = 0.0;
   int points = 0;
   std::size_t clamped = 0;
 };
-inline FrontFit martin_moyce_fit(Simulation& sim,
-                                 const std::vector<std::pair<double, double>>& data) {
+inline FrontFit martin_moyce_fit(Simulation& sim, const std::vector<validation::FrontPoint>& data) {
   const double a = kMartinMoyceA, tscale = std::sqrt(a / 9.81);
+  const std::vector<validation::FrontPoint> reference = validation::front_window(data);
+  std::vector<double> z_sim;
   FrontFit fit;
-  double sum2 = 0.0;
   FrameStats st;
-  for (const auto& [T, Z] : data) {
-    if (T < 0.4 || T > 3.0) continue;
+  for (const auto& [T, Z] : reference) {
     sim.advance_to(T * tscale, st);
-    const double z = front_x(sim.snapshot(), 2.0 * sim.smoothing_length()) / a;
-    const double rel = (z - Z) / Z;
+    const double z = validation::surge_front(sim.snapshot(), 2.0 * sim.smoothing_length()) / a;
     std::printf("T %.2f  Z exp %.3f  sim %.3f  rel %+.3f  (clamped %zu, max rho err %.4f)\n", T, Z,
-                z, rel, st.clamped, st.max_density_error);
-    sum2 += rel * rel;
-    ++fit.points;
+                z, (z - Z) / Z, st.clamped, st.max_density_error);
+    z_sim.push_back(z);
     fit.clamped += st.clamped;
     fit.max_density_error = std::max(fit.max_density_error, st.max_density_error);
   }
-  fit.rms = fit.points ? std::sqrt(sum2 / fit.points) : 0.0;
+  const validation::FrontRms rms = validation::front_rms(reference, z_sim);
+  fit.rms = rms.rms;
+  fit.points = rms.points;
   std::printf("RMS relative front error %.4f over %d points, max |rho/rho0 - 1| %.4f\n", fit.rms,
               fit.points, fit.max_density_error);
   return fit;
@@ -150,17 +139,16 @@ inline Settled settle_tank(const Config& cfg, double seconds) {
     r.clamped += r.last.clamped;
   }
   const Snapshot s = sim->snapshot();
-  double err = 0.0;
   r.total = static_cast<int>(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     const float p[3] = {s.x[i], s.y[i], cfg.dimension == 3 ? s.z[i] : 0.0f};
     for (int d = 0; d < cfg.dimension; ++d)
       r.inside = r.inside && p[d] >= cfg.tank.min[d] && p[d] <= cfg.tank.max[d];
-    if (s.y[i] > H - 2.0 * cfg.spacing) continue;  // below the top two layers
-    err += std::abs(s.pressure[i] - rho0 * g * (H - s.y[i]));
-    ++r.below;
   }
-  r.pressure_error = r.below ? err / r.below / (rho0 * g * H) : 0.0;
+  const validation::HydrostaticError e = validation::hydrostatic_error(
+      s, {0.0, H, rho0, g, validation::kHydrostaticSkipLayers * cfg.spacing});
+  r.below = static_cast<int>(e.particles);
+  r.pressure_error = e.mean_abs;
   r.speed_ratio = r.last.max_speed / std::sqrt(2.0 * g * H);
   std::printf(
       "dim %d: mean |p - rho0 g (H - y)| / rho0 g H = %.4f, max speed %.5f m/s (%.3f %%), "

@@ -21,8 +21,8 @@ Config continuity(Config c) {
 }
 
 void dam_break_to_t3(WallModel walls) {
-  const auto data =
-      test::read_tz_csv(std::string(WCSPH_TEST_DATA_DIR) + "/martin_moyce_1952_square_front.csv");
+  const auto data = validation::read_front_table(std::string(WCSPH_TEST_DATA_DIR) +
+                                                 "/martin_moyce_1952_square_front.csv");
   ASSERT_GE(data.size(), 15u);
   Config c = continuity(test::dam_break_2d(40));
   c.wall_model = walls;

@@ -3,7 +3,7 @@ file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(surface_${name} ${src})
-  target_link_libraries(surface_${name} PRIVATE surface GTest::gtest GTest::gtest_main)
+  target_link_libraries(surface_${name} PRIVATE surface validation GTest::gtest GTest::gtest_main)
   target_compile_definitions(surface_${name} PRIVATE WCSPH_TEST_DATA_DIR="${WCSPH_TEST_DATA_DIR}"
                              WCSPH_SOURCE_DIR="${WCSPH_SOURCE_DIR}"
                              WCSPH_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")

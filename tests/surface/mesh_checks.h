@@ -1,4 +1,5 @@
-// Test helpers: topology and geometry of an indexed triangle mesh, and particle lattices.
+// Test helpers of the surface tests: normals and flatness of a mesh, jittered lattices. The
+// measures shared with `wcsph study` (volume, topology, lattice shapes) are in validation/.
 #pragma once
 
 #include <Eigen/Core>
@@ -13,80 +14,11 @@
 #include <vector>
 
 #include "mesh/mesh.h"
+#include "validation/lattice_shapes.h"
+#include "validation/mesh_topology.h"
+#include "validation/mesh_volume.h"
 
 namespace wcsph::surface::test {
-
-struct Topology {
-  bool edges_manifold = true;  // every undirected edge in exactly two triangles
-  bool oriented = true;        // ... once in each direction
-  bool all_vertices_used = true;
-  bool degenerate_index = false;  // a triangle repeating a vertex index
-  long V = 0, E = 0, F = 0;
-  int components = 0;
-  long euler() const { return V - E + F; }
-  bool closed() const {
-    return edges_manifold && oriented && all_vertices_used && !degenerate_index;
-  }
-};
-
-inline Topology topology(const Mesh& m) {
-  Topology t;
-  t.V = static_cast<long>(m.vertices.size());
-  t.F = static_cast<long>(m.triangles.size());
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
-  std::vector<int> used(m.vertices.size(), 0);
-  std::vector<std::uint32_t> parent(m.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto root = [&](std::uint32_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
-  for (const auto& tri : m.triangles) {
-    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) t.degenerate_index = true;
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
-      ++directed[{a, b}];
-      used[a] = 1;
-      parent[root(a)] = root(b);
-    }
-  }
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> undirected;
-  for (const auto& [e, c] : directed) {
-    if (c != 1) t.oriented = false;
-    const auto rev = directed.find({e.second, e.first});
-    if (rev == directed.end() || rev->second != c) t.oriented = false;
-    undirected[{std::min(e.first, e.second), std::max(e.first, e.second)}] += c;
-  }
-  for (const auto& [e, c] : undirected)
-    if (c != 2) t.edges_manifold = false;
-  t.E = static_cast<long>(undirected.size());
-  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-    if (!used[v]) t.all_vertices_used = false;
-    if (root(static_cast<std::uint32_t>(v)) == v && used[v]) ++t.components;
-  }
-  return t;
-}
-
-// Signed volume (positive when wound counter-clockwise seen from outside).
-inline double volume(const Mesh& m) {
-  double v = 0.0;
-  for (const auto& t : m.triangles) {
-    const Eigen::Vector3d a = m.vertices[t[0]].cast<double>(), b = m.vertices[t[1]].cast<double>(),
-                          c = m.vertices[t[2]].cast<double>();
-    v += a.dot(b.cross(c)) / 6.0;
-  }
-  return v;
-}
-
-inline double area(const Mesh& m) {
-  double s = 0.0;
-  for (const auto& t : m.triangles) {
-    const Eigen::Vector3d a = m.vertices[t[0]].cast<double>(), b = m.vertices[t[1]].cast<double>(),
-                          c = m.vertices[t[2]].cast<double>();
-    s += 0.5 * (b - a).cross(c - a).norm();
-  }
-  return s;
-}
 
 // Fraction of triangles whose geometric normal agrees with the mean of their vertex normals.
 inline double normals_agree(const Mesh& m) {
@@ -101,30 +33,9 @@ inline double normals_agree(const Mesh& m) {
   return total ? double(ok) / total : 0.0;
 }
 
-// Cubic lattice points p * dx (integer p) with |p + offset| < radius (in dx), centred at origin.
-inline std::vector<Eigen::Vector3f> lattice_ball(double radius, float dx,
-                                                 const Eigen::Vector3d& offset = {0.25, 0.1, 0.4}) {
-  std::vector<Eigen::Vector3f> x;
-  const int m = static_cast<int>(std::ceil(radius)) + 1;
-  for (int k = -m; k <= m; ++k)
-    for (int j = -m; j <= m; ++j)
-      for (int i = -m; i <= m; ++i) {
-        const Eigen::Vector3d p = Eigen::Vector3d(i, j, k) + offset;
-        if (p.norm() < radius) x.push_back((p * dx).cast<float>());
-      }
-  return x;
-}
-
-// nx * ny * nz particles at (i + 0.5) dx + origin: the water fills [origin, origin + n dx].
-inline std::vector<Eigen::Vector3f> lattice_box(int nx, int ny, int nz, float dx,
-                                                const Eigen::Vector3f& origin = {0, 0, 0}) {
-  std::vector<Eigen::Vector3f> x;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        x.push_back(origin + Eigen::Vector3f(i + 0.5f, j + 0.5f, k + 0.5f) * dx);
-  return x;
-}
+// Lattice offset (in dx) that puts no particle on a symmetry plane of the marching-cubes grid,
+// so a test does not pass by a lucky alignment.
+inline const Eigen::Vector3d kOffGrid{0.25, 0.1, 0.4};
 
 inline void jitter(std::vector<Eigen::Vector3f>& x, float amount, unsigned seed) {
   std::mt19937 rng(seed);

@@ -30,21 +30,22 @@ Mesh run(const std::vector<Eigen::Vector3f>& x, Method method, float dx = kDx) {
 
 TEST(Anisotropic, BallVolumeAndTopology) {
   const double R = 20.0;
-  const Mesh m = run(test::lattice_ball(R, kDx), Method::kAnisotropic);
-  const test::Topology t = test::topology(m);
+  const Mesh m = run(validation::lattice_ball(R, kDx, test::kOffGrid), Method::kAnisotropic);
+  const validation::Topology t = validation::mesh_topology(m);
   EXPECT_TRUE(t.closed());
   EXPECT_EQ(t.components, 1);
   EXPECT_EQ(t.euler(), 2);
   const double r = R * kDx;
   const double v0 = 4.0 / 3.0 * std::numbers::pi * r * r * r, a0 = 4.0 * std::numbers::pi * r * r;
-  std::printf("aniso ball: V/V0 %.4f A/A0 %.4f\n", test::volume(m) / v0, test::area(m) / a0);
-  EXPECT_NEAR(test::volume(m) / v0, 1.0, 0.03);
-  EXPECT_NEAR(test::area(m) / a0, 1.0, 0.05);
+  std::printf("aniso ball: V/V0 %.4f A/A0 %.4f\n", validation::mesh_volume(m) / v0,
+              validation::mesh_area(m) / a0);
+  EXPECT_NEAR(validation::mesh_volume(m) / v0, 1.0, 0.03);
+  EXPECT_NEAR(validation::mesh_area(m) / a0, 1.0, 0.05);
   EXPECT_GT(test::normals_agree(m), 0.999);
 }
 
 TEST(Anisotropic, FlatSurfaceNormalsAtLeastTwiceAsAccurate) {
-  auto x = test::lattice_box(24, 12, 24, kDx);
+  auto x = validation::lattice_box(24, 12, 24, kDx);
   test::jitter(x, 0.1f * kDx, 5);
   const Eigen::Vector2f lo(5 * kDx, 5 * kDx), hi(19 * kDx, 19 * kDx);  // away from the edges
   const float y_min = 11 * kDx;                                        // top face only
@@ -56,13 +57,13 @@ TEST(Anisotropic, FlatSurfaceNormalsAtLeastTwiceAsAccurate) {
   ASSERT_GT(e_iso, 0.0);
   ASSERT_GT(e_aniso, 0.0);
   EXPECT_LE(e_aniso, 0.5 * e_iso);
-  EXPECT_TRUE(test::topology(aniso).closed());
+  EXPECT_TRUE(validation::mesh_topology(aniso).closed());
 }
 
 TEST(Anisotropic, OneParticleSheetIsConnectedClosedAndThinner) {
-  const auto x = test::lattice_box(24, 1, 24, kDx);  // y = 0.5 dx
+  const auto x = validation::lattice_box(24, 1, 24, kDx);  // y = 0.5 dx
   const Mesh iso = run(x, Method::kIsotropic), aniso = run(x, Method::kAnisotropic);
-  const test::Topology t = test::topology(aniso);
+  const validation::Topology t = validation::mesh_topology(aniso);
   EXPECT_TRUE(t.closed());
   EXPECT_EQ(t.components, 1);
   EXPECT_EQ(t.euler(), 2);
@@ -70,14 +71,14 @@ TEST(Anisotropic, OneParticleSheetIsConnectedClosedAndThinner) {
   const double h_iso = test::half_thickness(iso, 0.5f * kDx, lo, hi);
   const double h_aniso = test::half_thickness(aniso, 0.5f * kDx, lo, hi);
   std::printf("sheet: half thickness iso %.3f dx, aniso %.3f dx\n", h_iso / kDx, h_aniso / kDx);
-  EXPECT_TRUE(test::topology(iso).closed());
+  EXPECT_TRUE(validation::mesh_topology(iso).closed());
   EXPECT_LT(h_aniso, 0.9 * h_iso);
   // and the sheet is really covered: every interior particle lies inside the slab
   EXPECT_GT(h_aniso, 0.2 * kDx);
 }
 
 TEST(Anisotropic, IdenticalMeshesWithOneAndTwoThreads) {
-  auto x = test::lattice_ball(10, kDx);
+  auto x = validation::lattice_ball(10, kDx, test::kOffGrid);
   test::jitter(x, 0.3f * kDx, 11);
   for (int i = 0; i < 300; ++i)  // a thin jet and loose droplets
     x.push_back(Eigen::Vector3f(0.3f + 0.01f * i, 0.002f * (i % 5), 0.05f * std::sin(0.3f * i)));
@@ -88,19 +89,19 @@ TEST(Anisotropic, IdenticalMeshesWithOneAndTwoThreads) {
   EXPECT_TRUE(m1.vertices == m2.vertices);
   EXPECT_TRUE(m1.normals == m2.normals);
   EXPECT_TRUE(m1.triangles == m2.triangles);
-  EXPECT_TRUE(test::topology(m1).closed());
+  EXPECT_TRUE(validation::mesh_topology(m1).closed());
 }
 
 TEST(Anisotropic, IndependentOfUnits) {
   // k_s is derived from the spacing: the same water in millimetres gives the same mesh, scaled
-  auto x = test::lattice_ball(8, kDx);
+  auto x = validation::lattice_ball(8, kDx, test::kOffGrid);
   test::jitter(x, 0.2f * kDx, 3);
   std::vector<Eigen::Vector3f> xmm = x;
   for (auto& p : xmm) p *= 1000.0f;
   const Mesh m = run(x, Method::kAnisotropic), mm = run(xmm, Method::kAnisotropic, 1000.0f * kDx);
   ASSERT_FALSE(m.empty());
   EXPECT_EQ(m.triangles.size(), mm.triangles.size());
-  EXPECT_NEAR(test::volume(mm) / (test::volume(m) * 1e9), 1.0, 1e-3);
+  EXPECT_NEAR(validation::mesh_volume(mm) / (validation::mesh_volume(m) * 1e9), 1.0, 1e-3);
 }
 
 TEST(Anisotropic, CoincidentParticlesStayFinite) {
@@ -111,12 +112,12 @@ TEST(Anisotropic, CoincidentParticlesStayFinite) {
   ASSERT_FALSE(m.empty());
   for (const auto& v : m.vertices) EXPECT_TRUE(v.allFinite());
   for (const auto& n : m.normals) EXPECT_TRUE(n.allFinite());
-  EXPECT_TRUE(test::topology(m).closed());
+  EXPECT_TRUE(validation::mesh_topology(m).closed());
 }
 
 TEST(Anisotropic, SparseFieldEqualsBruteForceSum) {
   // stretched kernels reach past the isotropic support: the block field must hold all of them
-  auto x = test::lattice_box(12, 1, 3, kDx);  // a narrow strip: strongly anisotropic
+  auto x = validation::lattice_box(12, 1, 3, kDx);  // a narrow strip: strongly anisotropic
   test::jitter(x, 0.05f * kDx, 9);
   x.push_back(Eigen::Vector3f(0.5f, 0.5f, 0.5f));  // an isolated particle
   const std::vector<float> vol(x.size(), kDx * kDx * kDx);
@@ -150,7 +151,7 @@ TEST(Anisotropic, LatticeVarianceMatchesContinuumLimit) {
   // sum w x^2 / sum w over a ball tends to 0.15 r^2 (w = 1 - (d/r)^3)
   EXPECT_NEAR(detail::lattice_variance(30.0) / (30.0 * 30.0), 0.15, 0.002);
   // and an interior lattice particle gets exactly the isotropic kernel
-  const auto x = test::lattice_box(11, 11, 11, kDx);
+  const auto x = validation::lattice_box(11, 11, 11, kDx);
   const std::vector<float> vol(x.size(), kDx * kDx * kDx);
   detail::AnisotropySettings s;
   s.support = 2.0f * kDx;

@@ -29,7 +29,7 @@ Mesh run(const std::vector<Eigen::Vector3f>& x, const Params& p = {}) {
 }
 
 void expect_closed_sphere_topology(const Mesh& m) {
-  const test::Topology t = test::topology(m);
+  const validation::Topology t = validation::mesh_topology(m);
   EXPECT_TRUE(t.edges_manifold);
   EXPECT_TRUE(t.oriented);
   EXPECT_TRUE(t.all_vertices_used);
@@ -41,17 +41,17 @@ void expect_closed_sphere_topology(const Mesh& m) {
 TEST(Isotropic, MethodNoneAndNoParticlesGiveEmptyMesh) {
   Params p;
   p.method = Method::kNone;
-  EXPECT_TRUE(run(test::lattice_ball(3, kDx), p).empty());
+  EXPECT_TRUE(run(validation::lattice_ball(3, kDx, test::kOffGrid), p).empty());
   EXPECT_TRUE(run({}).empty());
 }
 
 TEST(Isotropic, BallVolumeAreaAndTopology) {
   const double R = 20.0;
-  const auto x = test::lattice_ball(R, kDx);
+  const auto x = validation::lattice_ball(R, kDx, test::kOffGrid);
   const Mesh m = run(x);
   expect_closed_sphere_topology(m);
   const double r = R * kDx;
-  const double v = test::volume(m), a = test::area(m);
+  const double v = validation::mesh_volume(m), a = validation::mesh_area(m);
   const double v0 = 4.0 / 3.0 * std::numbers::pi * r * r * r, a0 = 4.0 * std::numbers::pi * r * r;
   std::printf("ball: N %zu (N dx^3 / V %.4f)  V/V0 %.4f  A/A0 %.4f  tris %zu\n", x.size(),
               x.size() * double(kDx) * kDx * kDx / v0, v / v0, a / a0, m.triangles.size());
@@ -75,12 +75,12 @@ TEST(Isotropic, BallVolumeAreaAndTopology) {
 
 TEST(Isotropic, BoxVolumeMatchesFluidVolume) {
   const int nx = 30, ny = 20, nz = 16;
-  const auto x = test::lattice_box(nx, ny, nz, kDx, {0.1f, -0.3f, 0.05f});
+  const auto x = validation::lattice_box(nx, ny, nz, kDx, {0.1f, -0.3f, 0.05f});
   const Mesh m = run(x);
   expect_closed_sphere_topology(m);
   const double v0 = double(x.size()) * kDx * kDx * kDx;
-  std::printf("box: V/V0 %.4f\n", test::volume(m) / v0);
-  EXPECT_NEAR(test::volume(m) / v0, 1.0, 0.03);
+  std::printf("box: V/V0 %.4f\n", validation::mesh_volume(m) / v0);
+  EXPECT_NEAR(validation::mesh_volume(m) / v0, 1.0, 0.03);
 }
 
 TEST(Isotropic, SingleParticleGivesSmallClosedMesh) {
@@ -89,21 +89,21 @@ TEST(Isotropic, SingleParticleGivesSmallClosedMesh) {
   ASSERT_FALSE(m.empty());
   for (const auto& v : m.vertices)
     EXPECT_LT((v - Eigen::Vector3f(0.313f, -0.071f, 0.0237f)).norm(), 2.0f * kDx);
-  EXPECT_GT(test::volume(m), 0.0);
-  std::printf("single: V / dx^3 %.4f, tris %zu\n", test::volume(m) / (kDx * kDx * kDx),
+  EXPECT_GT(validation::mesh_volume(m), 0.0);
+  std::printf("single: V / dx^3 %.4f, tris %zu\n", validation::mesh_volume(m) / (kDx * kDx * kDx),
               m.triangles.size());
 }
 
 TEST(Isotropic, TwoFarApartParticlesGiveTwoComponents) {
   const Mesh m = run({Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(10 * kDx, 3 * kDx, 0)});
-  const test::Topology t = test::topology(m);
+  const validation::Topology t = validation::mesh_topology(m);
   EXPECT_TRUE(t.closed());
   EXPECT_EQ(t.components, 2);
   EXPECT_EQ(t.euler(), 4);
 }
 
 TEST(Isotropic, IdenticalMeshesWithOneAndTwoThreads) {
-  auto x = test::lattice_ball(12, kDx);
+  auto x = validation::lattice_ball(12, kDx, test::kOffGrid);
   test::jitter(x, 0.3f * kDx, 7);
   for (int i = 0; i < 200; ++i)
     x.push_back(Eigen::Vector3f(0.5f + 0.013f * i, 0.3f * std::sin(0.1f * i), 0.01f * (i % 17)));
@@ -114,11 +114,11 @@ TEST(Isotropic, IdenticalMeshesWithOneAndTwoThreads) {
   EXPECT_TRUE(m1.vertices == m2.vertices);
   EXPECT_TRUE(m1.normals == m2.normals);
   EXPECT_TRUE(m1.triangles == m2.triangles);
-  EXPECT_TRUE(test::topology(m1).closed());
+  EXPECT_TRUE(validation::mesh_topology(m1).closed());
 }
 
 TEST(Isotropic, InputDensitiesWhenOwnDensityIsOff) {
-  const auto x = test::lattice_box(12, 10, 8, kDx);
+  const auto x = validation::lattice_box(12, 10, 8, kDx);
   Params p;
   p.own_density = false;
   ParticleInput in;
@@ -130,9 +130,9 @@ TEST(Isotropic, InputDensitiesWhenOwnDensityIsOff) {
   const std::vector<float> half(x.size(), 0.5f * kRho);
   in.densities = half;  // twice the volume per particle: a fatter field
   const Mesh fat = reconstruct(in, p);
-  EXPECT_TRUE(test::topology(rest).closed());
-  EXPECT_TRUE(test::topology(fat).closed());
-  EXPECT_GT(test::volume(fat), 1.05 * test::volume(rest));
+  EXPECT_TRUE(validation::mesh_topology(rest).closed());
+  EXPECT_TRUE(validation::mesh_topology(fat).closed());
+  EXPECT_GT(validation::mesh_volume(fat), 1.05 * validation::mesh_volume(rest));
 }
 
 TEST(Isotropic, BadInputThrows) {

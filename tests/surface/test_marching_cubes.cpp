@@ -9,7 +9,6 @@
 
 #include "surface/field.h"
 #include "surface/marching_cubes.h"
-#include "tests/surface/mesh_checks.h"
 
 namespace wcsph::surface::detail {
 namespace {
