@@ -69,6 +69,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(sim)
+add_subdirectory(io)
 add_subdirectory(mesh)
 add_subdirectory(surface)
 add_subdirectory(validation)

@@ -6,4 +6,4 @@ endif()
 add_library(render STATIC ${render_sources})
 target_include_directories(render PUBLIC ${PROJECT_SOURCE_DIR})
 # mesh: the Mesh hand-off type; render/ includes no surface/ header.
-target_link_libraries(render PUBLIC mesh Eigen3::Eigen TBB::tbb embree PNG::PNG PkgConfig::OSMESA)
+target_link_libraries(render PUBLIC mesh io Eigen3::Eigen TBB::tbb embree PNG::PNG PkgConfig::OSMESA)

@@ -8,8 +8,11 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <ostream>
 #include <stdexcept>
 #include <string>
+
+#include "io/atomic_file.h"
 
 namespace wcsph::render {
 
@@ -58,57 +61,53 @@ Image8 tone_map(const ImageF& image, float exposure) {
   return out;
 }
 
+namespace {
+// libpng's output goes to the stream write_atomic hands over; a failed write is a libpng error,
+// so it ends in the same longjmp as every other.
+void png_write_to_stream(png_structp png, png_bytep data, png_size_t length) {
+  auto* out = static_cast<std::ostream*>(png_get_io_ptr(png));
+  if (!out->write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(length)))
+    png_error(png, "write failed");
+}
+void png_flush_stream(png_structp png) {
+  static_cast<std::ostream*>(png_get_io_ptr(png))->flush();
+}
+
+// Encodes the image into `out`; returns libpng's message on failure, empty on success.
+std::string encode_png(std::ostream& out, const Image8& image) {
+  std::string message;
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, &message, png_error_fn, png_warning_fn);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) {
+    png_destroy_write_struct(&png, nullptr);
+    return "libpng could not start";
+  }
+  volatile bool ok = false;
+  if (setjmp(png_jmpbuf(png)) == 0) {
+    png_set_write_fn(png, &out, png_write_to_stream, png_flush_stream);
+    png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_write_info(png, info);
+    for (int y = 0; y < image.height; ++y)
+      png_write_row(png, const_cast<png_bytep>(image.at(0, y)));
+    png_write_end(png, info);
+    ok = true;
+  }
+  png_destroy_write_struct(&png, &info);
+  return ok ? std::string() : "PNG write failed: " + (message.empty() ? "unknown" : message);
+}
+}  // namespace
+
 void write_png(const std::string& path, const Image8& image) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
     png_fail(path, "refusing to write an empty or inconsistent image");
-  const std::string tmp = path + ".tmp";
-  std::string message;
-  {
-    File file(std::fopen(tmp.c_str(), "wb"));
-    if (!file) png_fail(tmp, std::string("cannot open for writing: ") + std::strerror(errno));
-    png_structp png =
-        png_create_write_struct(PNG_LIBPNG_VER_STRING, &message, png_error_fn, png_warning_fn);
-    png_infop info = png ? png_create_info_struct(png) : nullptr;
-    if (!png || !info) {
-      png_destroy_write_struct(&png, nullptr);
-      png_fail(path, "libpng could not start");
-    }
-    volatile bool ok = false;
-    if (setjmp(png_jmpbuf(png)) == 0) {
-      png_init_io(png, file.get());
-      png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-                   PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-      png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
-      png_write_info(png, info);
-      for (int y = 0; y < image.height; ++y)
-        png_write_row(png, const_cast<png_bytep>(image.at(0, y)));
-      png_write_end(png, info);
-      ok = true;
-    }
-    png_destroy_write_struct(&png, &info);
-    if (!ok) {
-      file.reset();
-      std::remove(tmp.c_str());
-      png_fail(path, "PNG write failed: " + message);
-    }
-    if (std::fflush(file.get()) != 0 || std::ferror(file.get())) {
-      const std::string err = std::strerror(errno);
-      file.reset();
-      std::remove(tmp.c_str());
-      png_fail(path, "write failed: " + err);
-    }
-    FILE* raw = file.release();
-    if (std::fclose(raw) != 0) {
-      std::remove(tmp.c_str());
-      png_fail(path, std::string("write failed: ") + std::strerror(errno));
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string err = std::strerror(errno);
-    std::remove(tmp.c_str());
-    png_fail(path, "cannot rename into place: " + err);
-  }
+  io::write_atomic(path, [&](std::ostream& out) {
+    const std::string failure = encode_png(out, image);
+    if (!failure.empty()) throw io::IoError(path + ": " + failure);
+  });
 }
 
 Image8 read_png(const std::string& path) {

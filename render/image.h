@@ -39,7 +39,7 @@ float srgb_to_linear(float encoded);
 // Exposure (multiplier), ACES filmic tone curve (Narkowicz 2015 fit), sRGB encode, 8-bit round.
 Image8 tone_map(const ImageF& image, float exposure = 1.0f);
 
-// Writes an 8-bit RGB PNG with an sRGB chunk. Written to "<path>.tmp" then renamed, so a failed or
+// Writes an 8-bit RGB PNG with an sRGB chunk, atomically (io::write_atomic), so a failed or
 // interrupted write never leaves a truncated file. Throws std::runtime_error naming the path.
 void write_png(const std::string& path, const Image8& image);
 

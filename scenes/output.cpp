@@ -18,35 +18,6 @@ namespace fs = std::filesystem;
 static_assert(std::endian::native == std::endian::little,
               "PLY writer assumes a little-endian host");
 
-void write_atomic(const fs::path& path, const std::function<void(std::ostream&)>& fill) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError(tmp.string() + ": cannot open for writing: " + std::strerror(errno));
-    fill(out);
-    out.flush();
-    if (!out) {
-      const std::string err = std::strerror(errno);
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw IoError(path.string() + ": write failed (" + err + "); the previous file is kept");
-    }
-    out.close();
-    if (out.fail()) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw IoError(path.string() + ": write failed on close; the previous file is kept");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw IoError(path.string() + ": cannot rename into place: " + ec.message());
-  }
-}
-
 std::string frame_name(int frame, const std::string& extension) {
   std::ostringstream o;
   o << "frame_" << std::setw(4) << std::setfill('0') << frame << "." << extension;

@@ -1,30 +1,20 @@
-// Files of a run: atomic writes, particle and mesh PLY, stats.csv. Every file is written to a
-// temporary name in the same folder and renamed into place, so a killed run or a full disk never
-// leaves a truncated file and never damages the previous version.
+// Files of a run: particle and mesh PLY, stats.csv, each written atomically (io/atomic_file.h).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
-#include <functional>
-#include <iosfwd>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.h"
 #include "mesh/mesh.h"
 #include "sim/simulation.h"
 
 namespace wcsph::scenes {
 
-// A failure to read or write a file during a run. Exit code 1.
-class IoError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// Writes through `fill` into "<path>.tmp", checks every byte reached the disk, then renames.
-void write_atomic(const std::filesystem::path& path,
-                  const std::function<void(std::ostream&)>& fill);
+// Every file of a run is written by io::write_atomic; a failure is an io::IoError (exit code 1).
+using io::IoError;
+using io::write_atomic;
 
 // frames/frame_0007.png style names.
 std::string frame_name(int frame, const std::string& extension);

@@ -339,7 +339,7 @@ void FrameLoop::make_movie() {
          << "\n";
     return;
   }
-  const fs::path tmp = out_ / (scene_.name + ".mp4.tmp");
+  const fs::path tmp = io::temporary_path(movie);
   const int status = run_program(*ffmpeg, {"-nostdin",   "-y",
                                            "-loglevel",  "error",
                                            "-framerate", fps.str(),
@@ -351,14 +351,12 @@ void FrameLoop::make_movie() {
                                            "-r",         fps.str(),
                                            "-f",         "mp4",
                                            tmp.string()});
-  std::error_code ec;
   if (status != 0) {
-    fs::remove(tmp, ec);
+    io::discard_temporary(movie);
     throw IoError("ffmpeg failed (exit status " + std::to_string(status) + ") making " +
                   movie.string());
   }
-  fs::rename(tmp, movie, ec);
-  if (ec) throw IoError(movie.string() + ": cannot rename into place: " + ec.message());
+  io::commit_temporary(movie);
   if (!options_.quiet) log_ << "movie: " << movie.string() << "\n";
 }
 

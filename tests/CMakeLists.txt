@@ -3,7 +3,7 @@ set(WCSPH_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(WCSPH_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 
 # One folder of tests per module; each owns its CMakeLists.txt.
-foreach(module sim surface validation render scenes)
+foreach(module sim io surface validation render scenes)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

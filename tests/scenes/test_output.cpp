@@ -1,5 +1,5 @@
-// Output files: particle PLY round trip, atomic writes that never leave a truncated file, and a
-// disk that fills up during a run.
+// Output files: particle PLY round trip and a disk that fills up during a run (the atomic write
+// itself is tested in tests/io).
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 #include <unistd.h>
@@ -57,26 +57,6 @@ TEST(ParticlePly, TruncatedFileIsAnError) {
     FAIL() << "a truncated file must not load";
   } catch (const wcsph::scenes::IoError& e) {
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
-  }
-}
-
-TEST(AtomicWrite, FailedWriteKeepsThePreviousFile) {
-  const fs::path dir = fresh_dir("atomic");
-  wcsph::scenes::write_atomic(dir / "a.txt", [](std::ostream& o) { o << "first"; });
-  EXPECT_THROW(wcsph::scenes::write_atomic(dir / "a.txt",
-                                           [](std::ostream& o) {
-                                             o << "partial";
-                                             o.setstate(std::ios::badbit);  // a failing device
-                                           }),
-               wcsph::scenes::IoError);
-  EXPECT_EQ(read_text(dir / "a.txt"), "first");
-  EXPECT_FALSE(fs::exists(dir / "a.txt.tmp"));
-  // A folder that does not exist: a clear error naming the path.
-  try {
-    wcsph::scenes::write_atomic(dir / "no" / "b.txt", [](std::ostream& o) { o << "x"; });
-    FAIL();
-  } catch (const wcsph::scenes::IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("b.txt.tmp"), std::string::npos) << e.what();
   }
 }
 
