@@ -1,4 +1,4 @@
-// Image comparison for visual-regression snapshots (issue 9, `wcsph compare`).
+// Image comparison for visual-regression snapshots (`wcsph compare`).
 //
 // Per-pixel error e = max over the R, G, B channels of |a - b| / 255, in [0, 1] (the
 // "max channel" metric of reftest-style snapshot tools). A comparison passes when at most

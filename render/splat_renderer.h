@@ -1,4 +1,4 @@
-// OSMesa particle-splat renderer: the fallback that works everywhere (issue 7).
+// OSMesa particle-splat renderer: the fallback that works everywhere.
 //
 // Particles are drawn as ray-cast sphere impostors (Gumhold 2003, "Splatting illuminated
 // ellipsoids with depth correction"; Sigg et al. 2006, "GPU-based ray-casting of quadratic

@@ -1,5 +1,5 @@
 // `wcsph compare REF.png NEW.png [--diff DIFF.png] [--threshold T] [--fail-percent P]
-//  [--hard-fail H] [--json]` (issue 9): compares a rendered frame against a baseline (and its
+//  [--hard-fail H] [--json]`: compares a rendered frame against a baseline (and its
 // alternates REF_1.png, REF_2.png, ...) with render::compare_images.
 #pragma once
 

@@ -1,4 +1,4 @@
-// `wcsph study [--quick] [--out DIR] [--threads N] [--reference CSV]` (issue 10): what accuracy
+// `wcsph study [--quick] [--out DIR] [--threads N] [--reference CSV]`: what accuracy
 // costs in time. One knob at a time around a base case, on this project's own solver:
 //  - 2D dam break, Martin & Moyce 1952 square column (a = 0.05715 m): resolution a/dx, sound
 //    factor (c = sf sqrt(2 g H), Becker & Teschner 2007 sec. 4), CFL number, kernel, density.
@@ -58,7 +58,7 @@ struct StudyPlan {
   bool dam_densities = true;  // summation and continuity
   double dam_end_T = 3.0;     // last T = t sqrt(g/a)
   // 3D dam break, resolution only (empty: skipped)
-  std::vector<int> dam3d_resolutions{10, 20, 40};  // a/dx 40 in 3D: 32k particles, ~30 s here
+  std::vector<int> dam3d_resolutions{10, 20, 40};  // a/dx 40 in 3D: 32k particles, the longest run
   // hydrostatic tank (scenes/hydrostatic_2d.json), resolution = H/dx
   int tank_resolution = 40;
   std::vector<int> tank_resolutions{10, 20, 40, 80};

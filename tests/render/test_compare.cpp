@@ -1,4 +1,4 @@
-// render::compare_images and render::baseline_variants (issue 9).
+// render::compare_images and render::baseline_variants.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// OSMesa splat renderer (issue 7): analytic coverage of a sphere impostor, depth, determinism,
+// OSMesa splat renderer: analytic coverage of a sphere impostor, depth, determinism,
 // the camera match with Camera::project, and clear errors.
 #include <fcntl.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// `wcsph compare` (issue 9): scenes::run_compare / add_compare_options directly, and the wcsph
+// `wcsph compare`: scenes::run_compare / add_compare_options directly, and the wcsph
 // binary once the command is wired in (those tests skip while the binary answers "unknown
 // command").
 #include <fcntl.h>

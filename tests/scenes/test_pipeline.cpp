@@ -1,4 +1,4 @@
-// From scene to movie (issue 8): the stages on their own give the same bytes as `wcsph run`, and
+// From scene to movie: the stages on their own give the same bytes as `wcsph run`, and
 // the movie has one video frame per PNG.
 #include <gtest/gtest.h>
 

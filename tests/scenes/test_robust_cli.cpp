@@ -1,7 +1,6 @@
-// Hard cases and bad input through the wcsph executable, as a user meets them (issue 11, and the
-// resume test of issue 8): a forced time step far above the stability limit, numbers that overflow
-// a double, and an interrupted run resumed to the same bytes as an uninterrupted one.
-// Tiny 2D scenes, --threads 1, renderer "none", no movie.
+// Hard cases and bad input through the wcsph executable, as a user meets them: a forced time step
+// far above the stability limit, numbers that overflow a double, and an interrupted run resumed to
+// the same bytes as an uninterrupted one. Tiny 2D scenes, --threads 1, renderer "none", no movie.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -70,7 +69,7 @@ long non_finite_values(const fs::path& dir) {
 
 // solver.fixed_dt = 10x the CFL limit 0.4 h / c: detected at once, the message names the limit,
 // and no particle file ever holds a NaN. Refusing it before the run (exit 2, bad input, nothing
-// written) and stopping the run (exit 1) both meet issue 11.
+// written) and stopping the run (exit 1) are both acceptable answers.
 TEST(RobustCli, FixedDtTenTimesTheStabilityLimit) {
   const fs::path dir = fresh_dir("robust_fixed_dt");
   json doc = tiny_scene("fixed_dt");
@@ -133,14 +132,13 @@ TEST(RobustCli, OverflowingNumberInAnOverrideNamesTheKey) {
 }
 
 // SIGTERM once the first stepped frame is on disk: exit 130 with a checkpoint; --resume then
-// finishes, and every particle file and frame equals the uninterrupted run's byte for byte
-// (issue 8).
+// finishes, and every particle file and frame equals the uninterrupted run's byte for byte.
 TEST(RobustCli, InterruptedRunResumesToTheSameBytes) {
   const fs::path dir = fresh_dir("robust_resume");
   json doc = tiny_scene("resume");
   doc["particle_spacing"] = 0.005;  // 800 particles, long enough a run to interrupt
   doc["time"] = {{"end", 0.6}, {"fps", 50}};
-  // Frames too: the splat renderer at a small size (issue 8 asks for identical PNG and PLY files).
+  // Frames too (a resume must give identical PNG and PLY files): the splat renderer, small.
   doc["render"] = {{"renderer", "splat"}, {"width", 64}, {"height", 48}, {"samples", 1}};
   write_text(dir / "scene.json", doc.dump());
   const std::string scene = (dir / "scene.json").string();
@@ -203,8 +201,8 @@ TEST(RobustCli, InterruptedRunResumesToTheSameBytes) {
 
 // The guard on every step. The 2D Martin & Moyce column (a/dx = 40) with a speed of sound of
 // 0.05 m/s instead of 10.6 m/s: the flow reaches 0.8 m/s, Mach 15 where the weakly compressible
-// model assumes Mach 0.1, and the continuity density of a particle falls through zero at
-// t = 0.055 s (step 59; summation density keeps the same column below 3.4 rho0 and runs on). The
+// model assumes Mach 0.1, and the continuity density of a particle falls through zero within the
+// first tenth of a second (summation density would keep the column bounded and run on). The
 // run must stop with exit 1 naming the step, the time and the particle, and every frame and
 // checkpoint written before stays complete and finite.
 TEST(RobustCli, GuardStopsAnUnstableRunAndKeepsTheLastGoodFrame) {

@@ -1,4 +1,4 @@
-// Visual-regression snapshots (issue 9): small frames of the 2D and 3D dam breaks for each
+// Visual-regression snapshots: small frames of the 2D and 3D dam breaks for each
 // renderer, compared with the baselines in tests/baselines/ by the same code as `wcsph compare`.
 //   WCSPH_UPDATE_BASELINES=1 ctest -R snapshot   rewrites the baselines.
 // On a failure the new frame and an amplified difference image stay in the build folder.

@@ -1,4 +1,4 @@
-// Anisotropic kernels (Yu & Turk 2013, issue 5): flat water stays flat, thin sheets stay thin,
+// Anisotropic kernels (Yu & Turk 2013): flat water stays flat, thin sheets stay thin,
 // the ball keeps its volume and topology, and results do not depend on threads or units.
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>

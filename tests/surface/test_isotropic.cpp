@@ -1,4 +1,4 @@
-// Isotropic colour field + marching cubes (issue 4): closed, oriented meshes whose volume and area
+// Isotropic colour field + marching cubes: closed, oriented meshes whose volume and area
 // match the analytic shapes, and results independent of the thread count.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
