@@ -3,8 +3,8 @@
 // allocation is the change in live bytes around Simulation::create + a few advance_to calls.
 // Asserts: bytes per particle below a stated bound, linear in the particle count (2x particles,
 // 2x bytes within 10 %), Simulation::memory_bytes() within a stated factor of the measurement,
-// nothing left after destruction, and an unlisted effect costs no memory (DESIGN.md, "Effects on
-// demand"). Measured (Release, Dec 2026): ~270 B per fluid particle in 2D, ~520 B in 3D.
+// nothing left after destruction, and an option costs exactly the storage it needs and nothing
+// when not chosen (DESIGN.md, "Effects on demand").
 #include <gtest/gtest.h>
 #include <malloc.h>
 #include <tbb/global_control.h>
@@ -129,7 +129,8 @@ constexpr double kLinearTolerance = 0.1;
 
 // A water block filling the tank's floor, `nx` particles wide: doubling nx doubles the fluid, the
 // floor and the grid, while the side walls stay (so the total is slightly under 2x).
-json block_scene(int dimension, int nx, bool viscosity, double alpha = 0.05) {
+json block_scene(int dimension, int nx, bool viscosity) {
+  constexpr double kAlpha = 0.05;
   const double dx = 0.02;
   const double w = nx * dx, hgt = 10 * dx, d = 10 * dx;
   json doc = {{"name", "memory"},
@@ -145,7 +146,7 @@ json block_scene(int dimension, int nx, bool viscosity, double alpha = 0.05) {
     doc["tank"] = {{"min", {0, 0, 0}}, {"max", {w, 2 * hgt, d}}};
     doc["fluid_blocks"] = {{{"min", {0, 0, 0}}, {"max", {w, hgt, d}}}};
   }
-  if (viscosity) doc["effects"] = {{"viscosity", {{"alpha", alpha}}}};
+  if (viscosity) doc["effects"] = {{"viscosity", {{"alpha", kAlpha}}}};
   return doc;
 }
 
@@ -159,7 +160,7 @@ struct Measurement {
   double per_particle() const { return held / static_cast<double>(fluid); }
 };
 
-Measurement measure(const json& doc) {
+Measurement measure(const json& doc, int frames = 3) {
   const wcsph::scenes::Scene scene = wcsph::scenes::parse_scene(doc, "memory.json", "memory");
   const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   Measurement m;
@@ -169,8 +170,8 @@ Measurement measure(const json& doc) {
   g_peak = start;
   {
     auto sim = wcsph::sim::Simulation::create(scene.sim);
-    for (int f = 1; f <= 3; ++f) sim->advance_to(scene.frame_time(f), stats);
-    EXPECT_GT(stats.steps, 0);
+    for (int f = 1; f <= frames; ++f) sim->advance_to(scene.frame_time(f), stats);
+    if (frames > 0) EXPECT_GT(stats.steps, 0);
     m.held = static_cast<double>(g_live.load() - start);
     m.reported = static_cast<double>(sim->memory_bytes());
     m.fluid = sim->fluid_count();
@@ -225,17 +226,51 @@ TEST_P(MemoryPerParticle, BoundedLinearAndAsReported) {
 INSTANTIATE_TEST_SUITE_P(Dimensions, MemoryPerParticle, ::testing::Values(2, 3),
                          [](const auto& info) { return std::to_string(info.param) + "D"; });
 
-// Viscosity listed with alpha = 0 moves the particles exactly as no viscosity does, so the
-// neighbour lists match too: any difference in bytes is what the listed effect costs.
-TEST(MemoryEffects, AnUnlistedEffectAllocatesNothing) {
-  const Measurement off = measure(block_scene(2, 100, false));
-  const Measurement on = measure(block_scene(2, 100, true, 0.0));
-  print("viscosity off", off);
-  print("viscosity on", on);
-  ASSERT_EQ(off.fluid, on.fluid);
-  EXPECT_LE(off.held, on.held) << "viscosity off must not cost more memory than on";
-  EXPECT_LE(off.peak, on.peak);
-  EXPECT_LE(off.reported, on.reported);
+// An option chosen against the same scene without it: what it adds to the solver's memory, in
+// bytes per fluid particle, must be exactly the storage the option needs (0 for a term of the
+// fused pair loop), in memory_bytes() and in what the allocator handed out. A field allocated
+// whether or not the option is chosen, or one the option allocates beyond its storage, fails.
+struct OptionCost {
+  const char* name;
+  json settings;                   // merged into the scene that has the option
+  int frames;                      // advanced before measuring
+  std::size_t bytes_per_particle;  // the option's own storage
+};
+
+void PrintTo(const OptionCost& option, std::ostream* out) {
+  *out << option.name;
 }
+
+class MemoryOfAnOption : public ::testing::TestWithParam<OptionCost> {};
+
+// A zero strength moves the particles exactly as the unlisted effect does, so the neighbour lists
+// match after steps too; the continuity density changes the motion, so it is compared at creation,
+// before the lists can differ.
+const OptionCost kOptions[] = {
+    {"viscosity", {{"effects", {{"viscosity", {{"alpha", 0.0}}}}}}, 3, 0},
+    {"surface_tension", {{"effects", {{"surface_tension", {{"kappa", 0.0}}}}}}, 3, 0},
+    {"continuity_density", {{"solver", {{"density", "continuity"}}}}, 0, sizeof(double)},  // rate
+};
+
+TEST_P(MemoryOfAnOption, CostsExactlyItsStorage) {
+  const OptionCost& option = GetParam();
+  const json without = block_scene(2, 100, false);
+  json with = without;
+  with.merge_patch(option.settings);
+  const Measurement off = measure(without, option.frames);
+  const Measurement on = measure(with, option.frames);
+  print((std::string(option.name) + " not chosen").c_str(), off);
+  print((std::string(option.name) + " chosen").c_str(), on);
+  ASSERT_EQ(off.fluid, on.fluid);
+  const double storage = static_cast<double>(option.bytes_per_particle * on.fluid);
+  EXPECT_EQ(on.reported - off.reported, storage) << "memory_bytes() of the option";
+  // the allocator rounds each block up by at most a few words
+  constexpr double kAllocatorSlack = 64.0;
+  EXPECT_GE(on.held - off.held, storage) << "bytes held for the option";
+  EXPECT_LE(on.held - off.held, storage + kAllocatorSlack) << "bytes held for the option";
+}
+
+INSTANTIATE_TEST_SUITE_P(Options, MemoryOfAnOption, ::testing::ValuesIn(kOptions),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
