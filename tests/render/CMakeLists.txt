@@ -1,11 +1,2 @@
-# Every test_<name>.cpp here becomes its own GoogleTest executable, discovered by ctest.
-file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${test_sources})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(render_${name} ${src})
-  target_link_libraries(render_${name} PRIVATE render GTest::gtest GTest::gtest_main)
-  target_compile_definitions(render_${name} PRIVATE WCSPH_TEST_DATA_DIR="${WCSPH_TEST_DATA_DIR}"
-                             WCSPH_SOURCE_DIR="${WCSPH_SOURCE_DIR}"
-                             WCSPH_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
-  gtest_discover_tests(render_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
-endforeach()
+# Renderer tests: all `unit` (each under ~4 s).
+wcsph_module_tests(render LIBRARIES render)

@@ -1,11 +1,14 @@
-# Every test_<name>.cpp here becomes its own GoogleTest executable, discovered by ctest.
-file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${test_sources})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(sim_${name} ${src})
-  target_link_libraries(sim_${name} PRIVATE sim validation GTest::gtest GTest::gtest_main)
-  target_compile_definitions(sim_${name} PRIVATE WCSPH_TEST_DATA_DIR="${WCSPH_TEST_DATA_DIR}"
-                             WCSPH_SOURCE_DIR="${WCSPH_SOURCE_DIR}"
-                             WCSPH_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
-  gtest_discover_tests(sim_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
-endforeach()
+# The solver's tests. VALIDATION: the seconds-long holds and runs against theory (hydrostatic
+# pressure, the ballistic path, a column at rest for 5 s), each over ~14 s on the 2-core CI
+# machine; every other test is `unit`.
+wcsph_module_tests(sim LIBRARIES sim validation VALIDATION
+  Hydrostatic.Tank2DSettlesToHydrostaticPressure
+  Hydrostatic.Tank2DSettlesToHydrostaticPressureWithLatticeWalls
+  Hydrostatic.Tank3DCoarsePressureIsHydrostaticWithLatticeWalls
+  Hydrostatic.Tank3DCoarseSettlesAtRestInsideTheTank
+  Continuity.HydrostaticTank2DSettles
+  Continuity.HydrostaticTank3DCoarseSettles
+  HardCases.HydrostaticTankHeldForFiveSeconds
+  HardCases.HydrostaticTankHeldForFiveSecondsWithLatticeWalls
+  HardCases.LoneParticleFollowsTheBallisticPath
+  HardCases.ObstacleOnTheFloor3DNeedsNoPutBackWithLatticeWalls)

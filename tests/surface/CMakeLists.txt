@@ -1,11 +1,2 @@
-# Every test_<name>.cpp here becomes its own GoogleTest executable, discovered by ctest.
-file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${test_sources})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(surface_${name} ${src})
-  target_link_libraries(surface_${name} PRIVATE surface validation GTest::gtest GTest::gtest_main)
-  target_compile_definitions(surface_${name} PRIVATE WCSPH_TEST_DATA_DIR="${WCSPH_TEST_DATA_DIR}"
-                             WCSPH_SOURCE_DIR="${WCSPH_SOURCE_DIR}"
-                             WCSPH_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
-  gtest_discover_tests(surface_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS surface)
-endforeach()
+# Surface reconstruction tests: all `unit` (each under a second).
+wcsph_module_tests(surface LIBRARIES surface validation)
