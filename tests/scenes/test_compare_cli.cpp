@@ -1,6 +1,5 @@
-// `wcsph compare`: scenes::run_compare / add_compare_options directly, and the wcsph
-// binary once the command is wired in (those tests skip while the binary answers "unknown
-// command").
+// `wcsph compare`: scenes::run_compare / add_compare_options directly, and through the wcsph
+// binary (exit codes and JSON as a CI step sees them).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -333,15 +332,6 @@ Outcome run_binary(const std::vector<std::string>& arguments, const fs::path& ca
 
 class CompareBinary : public CompareCli {
  protected:
-  void SetUp() override {
-    CompareCli::SetUp();
-    const Outcome probe = run_binary({"compare", "--help"}, dir_);
-    std::string all = probe.out + probe.err;
-    for (char& c : all) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    // not wired yet: the lead's main says "unknown command" (the skeleton's stub prints nothing)
-    if (contains(all, "unknown command") || (probe.code == 0 && all.empty()))
-      GTEST_SKIP() << "wcsph compare is not wired into " << WCSPH_BINARY << " yet";
-  }
   Outcome bin(const std::vector<std::string>& arguments) const {
     return run_binary(arguments, dir_);
   }

@@ -171,7 +171,9 @@ Measurement measure(const json& doc, int frames = 3) {
   {
     auto sim = wcsph::sim::Simulation::create(scene.sim);
     for (int f = 1; f <= frames; ++f) sim->advance_to(scene.frame_time(f), stats);
-    if (frames > 0) EXPECT_GT(stats.steps, 0);
+    if (frames > 0) {
+      EXPECT_GT(stats.steps, 0);
+    }
     m.held = static_cast<double>(g_live.load() - start);
     m.reported = static_cast<double>(sim->memory_bytes());
     m.fluid = sim->fluid_count();
