@@ -328,6 +328,9 @@ const std::vector<std::pair<std::string, render::Renderer>> kRenderer = {
     {"embree", render::Renderer::kEmbree},
     {"splat", render::Renderer::kSplat},
     {"none", render::Renderer::kNone}};
+const std::vector<std::pair<std::string, FileFormat>> kFileFormat = {
+    {"ply", FileFormat::kPly}, {"vtp", FileFormat::kVtp}, {"both", FileFormat::kBoth}};
+const std::vector<std::pair<std::string, UpAxis>> kUpAxis = {{"y", UpAxis::kY}, {"z", UpAxis::kZ}};
 
 // Bytes of memory this machine has (physical), for refusing scenes that cannot fit.
 double physical_memory_bytes() {
@@ -511,6 +514,10 @@ Scene parse_scene(const json& document, const std::string& file, const std::stri
     Section s = top.child("output");
     scene.output.particles = s.boolean("particles", scene.output.particles);
     scene.output.meshes = s.boolean("meshes", scene.output.meshes);
+    scene.output.particle_format =
+        s.choice("particle_format", scene.output.particle_format, kFileFormat);
+    scene.output.mesh_format = s.choice("mesh_format", scene.output.mesh_format, kFileFormat);
+    scene.output.up_axis = s.choice("up_axis", scene.output.up_axis, kUpAxis);
     scene.output.movie = s.boolean("movie", scene.output.movie);
     scene.output.checkpoint_every =
         s.integer("checkpoint_every", scene.output.checkpoint_every, 0, 1000000);
@@ -617,6 +624,9 @@ json to_json(const Scene& s) {
                    {"fov_deg", r.camera.fov_deg}}}};
   j["output"] = {{"particles", s.output.particles},
                  {"meshes", s.output.meshes},
+                 {"particle_format", enum_name(s.output.particle_format, kFileFormat)},
+                 {"mesh_format", enum_name(s.output.mesh_format, kFileFormat)},
+                 {"up_axis", enum_name(s.output.up_axis, kUpAxis)},
                  {"movie", s.output.movie},
                  {"checkpoint_every", s.output.checkpoint_every}};
   return j;

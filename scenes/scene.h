@@ -12,6 +12,7 @@
 
 #include "render/geometry.h"
 #include "render/params.h"
+#include "scenes/axes.h"
 #include "sim/simulation.h"
 #include "surface/params.h"
 
@@ -29,11 +30,23 @@ struct TimeParams {
   double fps = 30.0;  // frames per second
 };
 
+// Which files a frame is written as: PLY, VTK XML PolyData (.vtp, with a .pvd collection), or both.
+enum class FileFormat { kPly, kVtp, kBoth };
+inline bool has_ply(FileFormat f) {
+  return f != FileFormat::kVtp;
+}
+inline bool has_vtp(FileFormat f) {
+  return f != FileFormat::kPly;
+}
+
 struct OutputParams {
-  bool particles = true;      // particles/frame_NNNN.ply
-  bool meshes = false;        // meshes/frame_NNNN.ply
-  bool movie = true;          // <name>.mp4 via ffmpeg
-  int checkpoint_every = 10;  // frames between checkpoints (0: never)
+  bool particles = true;  // particles/frame_NNNN.ply
+  bool meshes = false;    // meshes/frame_NNNN.ply
+  FileFormat particle_format = FileFormat::kPly;
+  FileFormat mesh_format = FileFormat::kPly;
+  UpAxis up_axis = UpAxis::kY;  // of every exported particle and mesh file
+  bool movie = true;            // <name>.mp4 via ffmpeg
+  int checkpoint_every = 10;    // frames between checkpoints (0: never)
 };
 
 struct Scene {

@@ -94,6 +94,39 @@ TEST(SceneLoader, WallModelKey) {
       << parse_error(doc);
 }
 
+// output.particle_format / mesh_format / up_axis: PLY and y-up unless the scene asks; written back
+// into run.json; a wrong value names the choices.
+TEST(SceneLoader, ExportKeys) {
+  using wcsph::scenes::FileFormat;
+  using wcsph::scenes::UpAxis;
+  json doc = small_scene();
+  const auto plain = wcsph::scenes::parse_scene(doc, "x.json", "x");
+  EXPECT_EQ(plain.output.particle_format, FileFormat::kPly);
+  EXPECT_EQ(plain.output.mesh_format, FileFormat::kPly);
+  EXPECT_EQ(plain.output.up_axis, UpAxis::kY);
+  doc["output"]["particle_format"] = "both";
+  doc["output"]["mesh_format"] = "vtp";
+  doc["output"]["up_axis"] = "z";
+  const auto scene = wcsph::scenes::parse_scene(doc, "x.json", "x");
+  EXPECT_EQ(scene.output.particle_format, FileFormat::kBoth);
+  EXPECT_EQ(scene.output.mesh_format, FileFormat::kVtp);
+  EXPECT_EQ(scene.output.up_axis, UpAxis::kZ);
+  const json back = wcsph::scenes::to_json(scene);
+  EXPECT_EQ(back["output"]["particle_format"], "both");
+  EXPECT_EQ(back["output"]["mesh_format"], "vtp");
+  EXPECT_EQ(back["output"]["up_axis"], "z");
+  doc["output"]["up_axis"] = "x";
+  EXPECT_NE(parse_error(doc).find("output.up_axis: expected one of \"y\", \"z\", got \"x\""),
+            std::string::npos)
+      << parse_error(doc);
+  doc["output"]["up_axis"] = "z";
+  doc["output"]["particle_format"] = "vtk";
+  EXPECT_NE(
+      parse_error(doc).find("output.particle_format: expected one of \"ply\", \"vtp\", \"both\""),
+      std::string::npos)
+      << parse_error(doc);
+}
+
 TEST(SceneLoader, NameDefaultsToTheFileStem) {
   json doc = small_scene();
   doc.erase("name");
