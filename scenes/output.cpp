@@ -54,16 +54,32 @@ std::string frame_name(int frame, const std::string& extension) {
 }
 
 namespace {
-constexpr std::array<const char*, 8> kParticleProperties = {"x",  "y",  "z",       "vx",
-                                                            "vy", "vz", "density", "pressure"};
+
+// Positions (row[0..2]) and velocities (row[3..5]) of one particle row into or out of file axes.
+void turn_to_file(float* row, UpAxis up) {
+  for (int k = 0; k < 6; k += 3) {
+    const Eigen::Vector3f v = to_file_axes(Eigen::Vector3f(row[k], row[k + 1], row[k + 2]), up);
+    row[k] = v.x(), row[k + 1] = v.y(), row[k + 2] = v.z();
+  }
+}
+void turn_from_file(float* row, UpAxis up) {
+  for (int k = 0; k < 6; k += 3) {
+    const Eigen::Vector3f v = from_file_axes(Eigen::Vector3f(row[k], row[k + 1], row[k + 2]), up);
+    row[k] = v.x(), row[k + 1] = v.y(), row[k + 2] = v.z();
+  }
 }
 
-void write_particles_ply(const fs::path& path, const sim::Snapshot& s) {
+constexpr std::array<const char*, 8> kParticleProperties = {"x",  "y",  "z",       "vx",
+                                                            "vy", "vz", "density", "pressure"};
+}  // namespace
+
+void write_particles_ply(const fs::path& path, const sim::Snapshot& s, UpAxis up) {
   write_atomic(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\n"
         << "comment wcsph " << version() << "\n"
-        << "comment time " << std::setprecision(17) << s.time << "\n"
-        << "element vertex " << s.size() << "\n";
+        << "comment time " << std::setprecision(17) << s.time << "\n";
+    if (up != UpAxis::kY) out << "comment up_axis " << up_axis_name(up) << "\n";
+    out << "element vertex " << s.size() << "\n";
     for (const char* p : kParticleProperties) out << "property float " << p << "\n";
     out << "end_header\n";
     const std::array<const std::vector<float>*, 8> cols = {&s.x,  &s.y,  &s.z,       &s.vx,
@@ -71,8 +87,11 @@ void write_particles_ply(const fs::path& path, const sim::Snapshot& s) {
     std::vector<float> row(8 * 4096);
     for (size_t begin = 0; begin < s.size(); begin += 4096) {
       const size_t end = std::min(s.size(), begin + 4096);
-      for (size_t i = begin; i < end; ++i)
-        for (size_t c = 0; c < 8; ++c) row[(i - begin) * 8 + c] = (*cols[c])[i];
+      for (size_t i = begin; i < end; ++i) {
+        float* r = &row[(i - begin) * 8];
+        for (size_t c = 0; c < 8; ++c) r[c] = (*cols[c])[i];
+        turn_to_file(r, up);
+      }
       out.write(reinterpret_cast<const char*>(row.data()),
                 static_cast<std::streamsize>((end - begin) * 8 * sizeof(float)));
     }
@@ -91,6 +110,7 @@ sim::Snapshot read_particles_ply(const fs::path& path) {
   std::getline(in, line);
   if (line != "format binary_little_endian 1.0") throw bad("expected binary_little_endian 1.0");
   sim::Snapshot s;
+  UpAxis up = UpAxis::kY;
   size_t count = 0;
   size_t property = 0;
   bool have_count = false;
@@ -103,6 +123,12 @@ sim::Snapshot read_particles_ply(const fs::path& path) {
       std::string key;
       words >> key;
       if (key == "time") words >> s.time;
+      if (key == "up_axis") {
+        std::string axis;
+        words >> axis;
+        if (axis != "y" && axis != "z") throw bad("unknown up_axis '" + axis + "'");
+        up = axis == "z" ? UpAxis::kZ : UpAxis::kY;
+      }
     } else if (word == "element") {
       std::string name;
       words >> name >> count;
@@ -130,16 +156,20 @@ sim::Snapshot read_particles_ply(const fs::path& path) {
   std::array<std::vector<float>*, 8> cols = {&s.x,  &s.y,  &s.z,       &s.vx,
                                              &s.vy, &s.vz, &s.density, &s.pressure};
   for (auto* c : cols) c->resize(count);
-  for (size_t i = 0; i < count; ++i)
+  for (size_t i = 0; i < count; ++i) {
+    turn_from_file(&data[i * 8], up);
     for (size_t c = 0; c < 8; ++c) (*cols[c])[i] = data[i * 8 + c];
+  }
   return s;
 }
 
-void write_mesh_ply(const fs::path& path, const surface::Mesh& mesh) {
+void write_mesh_ply(const fs::path& path, const surface::Mesh& mesh, double time, UpAxis up) {
   write_atomic(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\n"
         << "comment wcsph " << version() << " water surface\n"
-        << "element vertex " << mesh.vertices.size() << "\n"
+        << "comment time " << std::setprecision(17) << time << "\n";
+    if (up != UpAxis::kY) out << "comment up_axis " << up_axis_name(up) << "\n";
+    out << "element vertex " << mesh.vertices.size() << "\n"
         << "property float x\nproperty float y\nproperty float z\n"
         << "property float nx\nproperty float ny\nproperty float nz\n"
         << "element face " << mesh.triangles.size() << "\n"
@@ -152,6 +182,7 @@ void write_mesh_ply(const fs::path& path, const surface::Mesh& mesh) {
         v[4] = mesh.normals[i].y();
         v[5] = mesh.normals[i].z();
       }
+      turn_to_file(v, up);
       out.write(reinterpret_cast<const char*>(v), sizeof(v));
     }
     for (const auto& t : mesh.triangles) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "scenes/axes.h"
 #include "sim/simulation.h"
 #include "surface/mesh.h"
 
@@ -29,12 +30,17 @@ void write_atomic(const std::filesystem::path& path,
 // frames/frame_0007.png style names.
 std::string frame_name(int frame, const std::string& extension);
 
-// Binary little-endian PLY, float x y z vx vy vz density pressure (z = 0 in 2D).
-void write_particles_ply(const std::filesystem::path& path, const sim::Snapshot& snapshot);
+// Binary little-endian PLY, float x y z vx vy vz density pressure (z = 0 in 2D), in the file axes
+// `up` (header "comment up_axis z" when turned) with the frame time as "comment time <s>". The
+// reader turns positions and velocities back into the solver's y-up axes.
+void write_particles_ply(const std::filesystem::path& path, const sim::Snapshot& snapshot,
+                         UpAxis up = UpAxis::kY);
 sim::Snapshot read_particles_ply(const std::filesystem::path& path);
 
-// Binary little-endian PLY: float x y z nx ny nz per vertex, uchar-int index lists per face.
-void write_mesh_ply(const std::filesystem::path& path, const surface::Mesh& mesh);
+// Binary little-endian PLY: float x y z nx ny nz per vertex, uchar-int index lists per face, in
+// the file axes `up`, with the frame time as "comment time <s>".
+void write_mesh_ply(const std::filesystem::path& path, const surface::Mesh& mesh, double time,
+                    UpAxis up = UpAxis::kY);
 
 // One stats.csv row per frame.
 struct StatsRow {

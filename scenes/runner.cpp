@@ -19,6 +19,7 @@
 #include "render/embree_renderer.h"
 #include "render/image.h"
 #include "render/splat_renderer.h"
+#include "scenes/export.h"
 #include "scenes/output.h"
 #include "scenes/version.h"
 #include "surface/reconstruct.h"
@@ -137,6 +138,8 @@ class FrameLoop {
   fs::path out_;
   bool live_ = false;
   std::vector<StatsRow> rows_;
+  std::vector<std::unique_ptr<ParticleWriter>> particle_writers_;
+  std::vector<std::unique_ptr<MeshWriter>> mesh_writers_;
   std::unique_ptr<render::EmbreeRenderer> embree_;
   std::unique_ptr<render::SplatRenderer> splat_;
   render::Renderer renderer_ = render::Renderer::kNone;
@@ -165,6 +168,10 @@ void FrameLoop::prepare_folders() {
   if (sim_stage && scene_.output.particles) folders.push_back(out_ / "particles");
   if (options_.stage == Stage::kSimulate && !scene_.output.particles)
     throw SceneError(scene_.source + ": output.particles: 'wcsph simulate' needs it true");
+  if (options_.stage != Stage::kRun && !has_ply(scene_.output.particle_format))
+    throw SceneError(scene_.source +
+                     ": output.particle_format: the render stage reads particle PLY files; "
+                     "expected \"ply\" or \"both\"");
   if (draw_stage && scene_.render.renderer != render::Renderer::kNone)
     folders.push_back(out_ / "frames");
   if (draw_stage && scene_.output.meshes && scene_.surface.method != surface::Method::kNone)
@@ -218,7 +225,7 @@ void FrameLoop::draw(int frame, const sim::Snapshot& s, StatsRow& row) {
                                  static_cast<float>(scene_.sim.spacing)};
     mesh = surface::reconstruct(input, scene_.surface);
     row.triangles = mesh.triangles.size();
-    if (scene_.output.meshes) write_mesh_ply(out_ / "meshes" / frame_name(frame, "ply"), mesh);
+    for (auto& writer : mesh_writers_) writer->write(frame, s.time, mesh);
     row.surface_seconds = seconds_since(t0);
   }
   const auto t0 = Clock::now();
@@ -387,6 +394,7 @@ int FrameLoop::execute() {
         throw SceneError("--frames: " + (out_ / "particles" / frame_name(f, "ply")).string() +
                          " is missing (run 'wcsph simulate' first)");
     start_renderer();
+    mesh_writers_ = mesh_writers(scene_, out_, begin);
     for (int f = begin; f <= end; ++f) {
       const sim::Snapshot s = read_particles_ply(out_ / "particles" / frame_name(f, "ply"));
       StatsRow row;
@@ -408,6 +416,8 @@ int FrameLoop::execute() {
   if (options_.stage == Stage::kRun) start_renderer();
   int first = 0;
   if (options_.resume) first = load_checkpoint(*simulation);
+  particle_writers_ = particle_writers(scene_, out_, first);
+  if (options_.stage == Stage::kRun) mesh_writers_ = mesh_writers(scene_, out_, first);
 
   if (!options_.quiet) {
     std::string terms;
@@ -427,7 +437,7 @@ int FrameLoop::execute() {
       std::error_code ec;
       for (int f = total;; ++f) {
         bool any = false;
-        for (const char* ext : {"png", "ply"})
+        for (const char* ext : {"png", "ply", "vtp"})
           any |= fs::remove(out_ / dir / frame_name(f, ext), ec);
         if (!any) break;
       }
@@ -446,8 +456,7 @@ int FrameLoop::execute() {
         static_cast<double>(row.sim.steps) * static_cast<double>(simulation->fluid_count());
     const sim::Snapshot snapshot = simulation->snapshot();
     const auto tw = Clock::now();
-    if (scene_.output.particles)
-      write_particles_ply(out_ / "particles" / frame_name(frame, "ply"), snapshot);
+    for (auto& writer : particle_writers_) writer->write(frame, snapshot);
     total_write_ += seconds_since(tw);
     if (options_.stage == Stage::kRun) draw(frame, snapshot, row);
     total_sim_ += row.sim.sim_seconds;

@@ -116,8 +116,9 @@ TEST(SceneLoader, ExportKeys) {
   EXPECT_EQ(back["output"]["mesh_format"], "vtp");
   EXPECT_EQ(back["output"]["up_axis"], "z");
   doc["output"]["up_axis"] = "x";
-  EXPECT_NE(parse_error(doc).find("output.up_axis: expected one of \"y\", \"z\", got \"x\""),
-            std::string::npos)
+  EXPECT_NE(
+      parse_error(doc).find("output.up_axis: expected one of \"y\", \"z\", got a string (\"x\")"),
+      std::string::npos)
       << parse_error(doc);
   doc["output"]["up_axis"] = "z";
   doc["output"]["particle_format"] = "vtk";
