@@ -339,25 +339,31 @@ void FrameLoop::make_movie() {
   std::ostringstream fps;
   fps << std::setprecision(10) << scene_.time.fps;
   const std::string pattern = (out_ / "frames" / "frame_%04d.png").string();
+  // The PNGs are sRGB (BT.709 primaries); the scaler must convert with the BT.709 matrix into
+  // limited range, and the stream says so, or players guess BT.601. faststart puts the index
+  // (moov) before the media data so a web page can play while it downloads.
+  const std::string filters =
+      "pad=ceil(iw/2)*2:ceil(ih/2)*2,scale=out_color_matrix=bt709:out_range=tv,format=yuv420p";
+  const std::vector<std::string> tags = {"-colorspace", "bt709",     "-color_primaries", "bt709",
+                                         "-color_trc",  "bt709",     "-color_range",     "tv",
+                                         "-movflags",   "+faststart"};
   if (!ffmpeg) {
     log_ << "wcsph: ffmpeg is not on the PATH, so no movie was made; install ffmpeg and run:\n"
-         << "  ffmpeg -framerate " << fps.str() << " -i " << pattern
-         << " -c:v libx264 -pix_fmt yuv420p -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 " << movie.string()
-         << "\n";
+         << "  ffmpeg -framerate " << fps.str() << " -i " << pattern << " -c:v libx264 -vf "
+         << filters;
+    for (const auto& t : tags) log_ << " " << t;
+    log_ << " " << movie.string() << "\n";
     return;
   }
   const fs::path tmp = out_ / (scene_.name + ".mp4.tmp");
-  const int status = run_program(*ffmpeg, {"-nostdin",   "-y",
-                                           "-loglevel",  "error",
-                                           "-framerate", fps.str(),
-                                           "-i",         pattern,
-                                           "-frames:v",  std::to_string(scene_.frame_count()),
-                                           "-c:v",       "libx264",
-                                           "-pix_fmt",   "yuv420p",
-                                           "-vf",        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                           "-r",         fps.str(),
-                                           "-f",         "mp4",
-                                           tmp.string()});
+  std::vector<std::string> args = {
+      "-nostdin", "-y",      "-loglevel", "error",     "-framerate",
+      fps.str(),  "-i",      pattern,     "-frames:v", std::to_string(scene_.frame_count()),
+      "-c:v",     "libx264", "-vf",       filters,     "-r",
+      fps.str()};
+  args.insert(args.end(), tags.begin(), tags.end());
+  args.insert(args.end(), {"-f", "mp4", tmp.string()});
+  const int status = run_program(*ffmpeg, args);
   std::error_code ec;
   if (status != 0) {
     fs::remove(tmp, ec);
