@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -136,6 +137,53 @@ struct BlockMesh {
   std::vector<std::array<std::uint32_t, 3>> tris;
 };
 
+constexpr int kFoldSweeps = 16;  // bound on the fold passes below; a few suffice in practice
+
+// Features thinner than the lattice (films, filaments, spray) have field gradients that point
+// anywhere. Where a vertex's gradient normal faces against the area-weighted normal of its
+// triangles, or one of its triangles' three vertex normals sum against that triangle's winding,
+// the triangles are the better estimate and the vertex takes their area-weighted normal.
+// Sequential, in triangle order: the same bytes on any thread count.
+void orient_normals_to_winding(Mesh& mesh) {
+  const auto& x = mesh.vertices;
+  auto face_normal = [&](const std::array<std::uint32_t, 3>& t) -> Eigen::Vector3f {
+    return (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
+  };
+  std::vector<Eigen::Vector3f> faces(x.size(), Eigen::Vector3f::Zero());
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3f n = face_normal(t);
+    for (const std::uint32_t v : t) faces[v] += n;
+  }
+  std::vector<std::uint8_t> replace(x.size(), 0);
+  for (std::size_t v = 0; v < x.size(); ++v) replace[v] = faces[v].dot(mesh.normals[v]) <= 0.0f;
+  for (const auto& t : mesh.triangles)
+    if (face_normal(t).dot(mesh.normals[t[0]] + mesh.normals[t[1]] + mesh.normals[t[2]]) <= 0.0f)
+      for (const std::uint32_t v : t) replace[v] = 1;
+  for (std::size_t v = 0; v < x.size(); ++v) {
+    const float len = faces[v].norm();
+    if (replace[v] && len > 0.0f) mesh.normals[v] = faces[v] / len;
+  }
+  // Where the surface folds within a cell, no vertex normal faces all its triangles: turn the
+  // normals of each triangle still against its winding towards that triangle's normal.
+  for (int sweep = 0; sweep < kFoldSweeps; ++sweep) {
+    std::vector<Eigen::Vector3f> push(x.size(), Eigen::Vector3f::Zero());
+    bool any = false;
+    for (const auto& t : mesh.triangles) {
+      const Eigen::Vector3f n = face_normal(t);
+      const float len = n.norm();
+      if (!(len > 0.0f) ||
+          n.dot(mesh.normals[t[0]] + mesh.normals[t[1]] + mesh.normals[t[2]]) > 0.0f)
+        continue;
+      for (const std::uint32_t v : t) push[v] += n / len;
+      any = true;
+    }
+    if (!any) break;
+    for (std::size_t v = 0; v < x.size(); ++v)
+      if (push[v] != Eigen::Vector3f::Zero())
+        mesh.normals[v] = (mesh.normals[v] + push[v]).normalized();
+  }
+}
+
 }  // namespace
 
 int mc_edge_axis(int e) {
@@ -221,7 +269,13 @@ Mesh extract_surface(const SparseField& field, float iso) {
               const float t = (iso - v0) / (v1 - v0);
               Eigen::Vector3f p = (o + Eigen::Vector3i(x, y, z)).cast<float>();
               p[a] += t;
-              const Eigen::Vector3f g = (1.0f - t) * grad(i0) + t * grad(i1);
+              Eigen::Vector3f g = (1.0f - t) * grad(i0) + t * grad(i1);
+              // Along the edge the central differences reach a sample beyond each end; across a
+              // film or gap thinner than two cells that sample lies on the far side and can turn
+              // g[a] against the crossing, so the normal would disagree with the winding. The
+              // edge's own difference (the slope that placed the vertex, scaled like a central
+              // difference) always points the way the crossing does.
+              g[a] = 2.0f * (v1 - v0);
               const float gn = g.norm();
               Eigen::Vector3f nrm = Eigen::Vector3f::Zero();
               if (gn > 0.0f && std::isfinite(gn)) {
@@ -299,6 +353,7 @@ Mesh extract_surface(const SparseField& field, float iso) {
     mesh.normals.insert(mesh.normals.end(), bm.nrm.begin(), bm.nrm.end());
     mesh.triangles.insert(mesh.triangles.end(), bm.tris.begin(), bm.tris.end());
   }
+  orient_normals_to_winding(mesh);
   return mesh;
 }
 
