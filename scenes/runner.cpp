@@ -110,6 +110,17 @@ std::string format_seconds(double s) {
   return o.str();
 }
 
+// The tank and obstacles as plain boxes for the surface module: the mesh stays inside the walls.
+surface::Container container_of(const Scene& scene) {
+  auto box = [](const sim::Box& b) {
+    return surface::AlignedBox{b.min.cast<float>(), b.max.cast<float>()};
+  };
+  surface::Container c;
+  c.tank = box(scene.sim.tank);
+  for (const auto& o : scene.sim.obstacles) c.obstacles.push_back(box(o));
+  return c;
+}
+
 class FrameLoop {
  public:
   FrameLoop(const Scene& scene, const RunOptions& options, std::ostream& log)
@@ -220,9 +231,12 @@ void FrameLoop::draw(int frame, const sim::Snapshot& s, StatsRow& row) {
   surface::Mesh mesh;
   if (want_mesh) {
     const auto t0 = Clock::now();
-    surface::ParticleInput input{positions, s.density, static_cast<float>(scene_.particle_mass()),
+    surface::ParticleInput input{positions,
+                                 s.density,
+                                 static_cast<float>(scene_.particle_mass()),
                                  static_cast<float>(scene_.sim.rest_density),
-                                 static_cast<float>(scene_.sim.spacing)};
+                                 static_cast<float>(scene_.sim.spacing),
+                                 container_of(scene_)};
     mesh = surface::reconstruct(input, scene_.surface);
     row.triangles = mesh.triangles.size();
     for (auto& writer : mesh_writers_) writer->write(frame, s.time, mesh);

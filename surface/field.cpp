@@ -106,9 +106,22 @@ void splat_into(float* v, const Eigen::Vector3i& o, const Eigen::Vector3i& lo,
   }
 }
 
+// phi_c = min(phi, iso + d / clip_length) on one block's samples (surface/container.h).
+void clip_block(float* v, const Eigen::Vector3i& o, float cell, float iso,
+                const Container& container, float clip_length) {
+  for (int z = 0; z < kBlock; ++z)
+    for (int y = 0; y < kBlock; ++y)
+      for (int x = 0; x < kBlock; ++x) {
+        const Eigen::Vector3f p = (o + Eigen::Vector3i(x, y, z)).cast<float>() * cell;
+        float& value = v[(z * kBlock + y) * kBlock + x];
+        value = std::min(value, iso + container.clearance(p) / clip_length);
+      }
+}
+
 }  // namespace
 
-SparseField evaluate_field(const Splats& splats, float cell, float iso) {
+SparseField evaluate_field(const Splats& splats, float cell, float iso, const Container& container,
+                           float clip_length) {
   SparseField f;
   f.cell = cell;
   const std::size_t n = splats.size();
@@ -216,6 +229,7 @@ SparseField evaluate_field(const Splats& splats, float cell, float iso) {
               splat_into(v, o, lo, hi, q.c, q.G, q.amp, cell);
             }
           }
+      if (!container.empty()) clip_block(v, o, cell, iso, container, clip_length);
       bool in = false, out = false;
       for (int s = 0; s < kBlockSamples; ++s) (v[s] > iso ? in : out) = true;
       f.state[blk] = in && out ? 2 : (in ? 1 : 0);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "surface/container.h"
 #include "surface/point_bins.h"
 
 namespace wcsph::surface::detail {
@@ -44,7 +45,10 @@ struct SparseField {
 
 // Blocks are those that hold a sample within one lattice step (towards -x, -y, -z) of some
 // support, so every marching cube with a corner inside the water belongs to a stored block.
-SparseField evaluate_field(const Splats& splats, float cell, float iso);
+// With a non-empty `container` the field is clipped to it (surface/container.h), the clearance
+// scaled by 1 / clip_length.
+SparseField evaluate_field(const Splats& splats, float cell, float iso,
+                           const Container& container = {}, float clip_length = 1.0f);
 
 // floor(a / b) for b > 0.
 inline int floor_div(int a, int b) {

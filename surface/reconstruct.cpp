@@ -64,7 +64,8 @@ Mesh reconstruct(const ParticleInput& in, const Params& p) {
   } else {
     splats = detail::isotropic_splats(in.positions, volume, support);
   }
-  const detail::SparseField field = detail::evaluate_field(splats, cell, static_cast<float>(iso));
+  const detail::SparseField field =
+      detail::evaluate_field(splats, cell, static_cast<float>(iso), in.container, support);
   return detail::extract_surface(field, static_cast<float>(iso));
 }
 

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <span>
 
+#include "surface/container.h"
 #include "surface/mesh.h"
 #include "surface/params.h"
 
@@ -21,6 +22,7 @@ struct ParticleInput {
   float mass = 0.0f;                 // per particle
   float rest_density = 1000.0f;
   float spacing = 0.0f;  // particle spacing dx
+  Container container;   // the mesh stays inside the tank and out of obstacles (may be empty)
 };
 
 // method kNone (or no particles) -> empty mesh. Throws std::invalid_argument on bad input
