@@ -2,12 +2,18 @@
 // (python3-vtk9) hold the particle count, velocity, density and pressure the PLY of the same frame
 // holds and the frame times; output.up_axis z turns every file by (x, y, z) -> (x, -z, y) and the
 // render stage turns it back; the movie is fast-start with BT.709 tags (ffprobe).
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "cli_util.h"
 #include "scenes/output.h"
@@ -302,4 +308,56 @@ TEST(Exports, MovieIsFastStartWithBt709Tags) {
   const std::string png = read_text(out / "frames" / frame(0, "png"));
   EXPECT_NE(png.find("sRGB"), std::string::npos) << "the frames keep their sRGB chunk";
   EXPECT_LT(png.find("sRGB"), png.find("IDAT"));
+}
+
+// A run stopped by SIGTERM and resumed leaves the same .pvd and .vtp files as an uninterrupted
+// one: the collection keeps the frames written before the stop.
+TEST(Exports, InterruptedAndResumedRunListsEveryFrame) {
+  const fs::path dir = fresh_dir("exports_resume");
+  json doc = json::parse(R"({
+    "name": "resume", "dimension": 2, "particle_spacing": 0.005,
+    "tank": {"min": [0, 0], "max": [0.4, 0.4]},
+    "fluid_blocks": [{"min": [0, 0], "max": [0.1, 0.2]}],
+    "time": {"end": 0.6, "fps": 50}, "render": {"renderer": "none"},
+    "output": {"movie": false, "particle_format": "vtp"}
+  })");
+  write_text(dir / "scene.json", doc.dump());
+  const std::string scene = (dir / "scene.json").string();
+  const fs::path ref = dir / "reference", out = dir / "interrupted";
+  ASSERT_EQ(run_wcsph({"run", scene, "--out", ref.string(), "--threads", "1", "--quiet"}).exit_code,
+            0);
+
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open("/dev/null", O_WRONLY);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    const std::string out_s = out.string();
+    ::execl(WCSPH_BINARY, WCSPH_BINARY, "run", scene.c_str(), "--out", out_s.c_str(), "--threads",
+            "1", "--quiet", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(out / "particles" / frame(1, "vtp")) &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 130);
+  const json partial = vtk_read(out / "particles.pvd");
+  EXPECT_GE(partial["collection"].size(), 2u) << "the stopped run left a valid collection";
+  EXPECT_LT(partial["collection"].size(), 31u) << "the run was not stopped early";
+
+  const CommandResult resumed =
+      run_wcsph({"run", scene, "--out", out.string(), "--threads", "1", "--quiet", "--resume"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(read_text(out / "particles.pvd"), read_text(ref / "particles.pvd"));
+  EXPECT_EQ(vtk_read(out / "particles.pvd")["collection"].size(), 31u);
+  for (int f = 0; f < 31; ++f)
+    EXPECT_EQ(read_text(out / "particles" / frame(f, "vtp")),
+              read_text(ref / "particles" / frame(f, "vtp")))
+        << frame(f, "vtp");
 }
