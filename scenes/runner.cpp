@@ -19,6 +19,7 @@
 #include "render/embree_renderer.h"
 #include "render/image.h"
 #include "render/splat_renderer.h"
+#include "scenes/export.h"
 #include "scenes/output.h"
 #include "scenes/version.h"
 #include "surface/reconstruct.h"
@@ -109,6 +110,17 @@ std::string format_seconds(double s) {
   return o.str();
 }
 
+// The tank and obstacles as plain boxes for the surface module: the mesh stays inside the walls.
+surface::Container container_of(const Scene& scene) {
+  auto box = [](const sim::Box& b) {
+    return surface::AlignedBox{b.min.cast<float>(), b.max.cast<float>()};
+  };
+  surface::Container c;
+  c.tank = box(scene.sim.tank);
+  for (const auto& o : scene.sim.obstacles) c.obstacles.push_back(box(o));
+  return c;
+}
+
 class FrameLoop {
  public:
   FrameLoop(const Scene& scene, const RunOptions& options, std::ostream& log)
@@ -137,6 +149,8 @@ class FrameLoop {
   fs::path out_;
   bool live_ = false;
   std::vector<StatsRow> rows_;
+  std::vector<std::unique_ptr<ParticleWriter>> particle_writers_;
+  std::vector<std::unique_ptr<MeshWriter>> mesh_writers_;
   std::unique_ptr<render::EmbreeRenderer> embree_;
   std::unique_ptr<render::SplatRenderer> splat_;
   render::Renderer renderer_ = render::Renderer::kNone;
@@ -165,6 +179,10 @@ void FrameLoop::prepare_folders() {
   if (sim_stage && scene_.output.particles) folders.push_back(out_ / "particles");
   if (options_.stage == Stage::kSimulate && !scene_.output.particles)
     throw SceneError(scene_.source + ": output.particles: 'wcsph simulate' needs it true");
+  if (options_.stage != Stage::kRun && !has_ply(scene_.output.particle_format))
+    throw SceneError(scene_.source +
+                     ": output.particle_format: the render stage reads particle PLY files; "
+                     "expected \"ply\" or \"both\"");
   if (draw_stage && scene_.render.renderer != render::Renderer::kNone)
     folders.push_back(out_ / "frames");
   if (draw_stage && scene_.output.meshes && scene_.surface.method != surface::Method::kNone)
@@ -213,12 +231,15 @@ void FrameLoop::draw(int frame, const sim::Snapshot& s, StatsRow& row) {
   Mesh mesh;
   if (want_mesh) {
     const auto t0 = Clock::now();
-    surface::ParticleInput input{positions, s.density, static_cast<float>(scene_.particle_mass()),
+    surface::ParticleInput input{positions,
+                                 s.density,
+                                 static_cast<float>(scene_.particle_mass()),
                                  static_cast<float>(scene_.sim.rest_density),
-                                 static_cast<float>(scene_.sim.spacing)};
+                                 static_cast<float>(scene_.sim.spacing),
+                                 container_of(scene_)};
     mesh = surface::reconstruct(input, scene_.surface);
     row.triangles = mesh.triangles.size();
-    if (scene_.output.meshes) write_mesh_ply(out_ / "meshes" / frame_name(frame, "ply"), mesh);
+    for (auto& writer : mesh_writers_) writer->write(frame, s.time, mesh);
     row.surface_seconds = seconds_since(t0);
   }
   const auto t0 = Clock::now();
@@ -332,25 +353,31 @@ void FrameLoop::make_movie() {
   std::ostringstream fps;
   fps << std::setprecision(10) << scene_.time.fps;
   const std::string pattern = (out_ / "frames" / "frame_%04d.png").string();
+  // The PNGs are sRGB (BT.709 primaries); the scaler must convert with the BT.709 matrix into
+  // limited range, and the stream says so, or players guess BT.601. faststart puts the index
+  // (moov) before the media data so a web page can play while it downloads.
+  const std::string filters =
+      "pad=ceil(iw/2)*2:ceil(ih/2)*2,scale=out_color_matrix=bt709:out_range=tv,format=yuv420p";
+  const std::vector<std::string> tags = {"-colorspace", "bt709",     "-color_primaries", "bt709",
+                                         "-color_trc",  "bt709",     "-color_range",     "tv",
+                                         "-movflags",   "+faststart"};
   if (!ffmpeg) {
     log_ << "wcsph: ffmpeg is not on the PATH, so no movie was made; install ffmpeg and run:\n"
-         << "  ffmpeg -framerate " << fps.str() << " -i " << pattern
-         << " -c:v libx264 -pix_fmt yuv420p -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 " << movie.string()
-         << "\n";
+         << "  ffmpeg -framerate " << fps.str() << " -i " << pattern << " -c:v libx264 -vf "
+         << filters;
+    for (const auto& t : tags) log_ << " " << t;
+    log_ << " " << movie.string() << "\n";
     return;
   }
   const fs::path tmp = io::temporary_path(movie);
-  const int status = run_program(*ffmpeg, {"-nostdin",   "-y",
-                                           "-loglevel",  "error",
-                                           "-framerate", fps.str(),
-                                           "-i",         pattern,
-                                           "-frames:v",  std::to_string(scene_.frame_count()),
-                                           "-c:v",       "libx264",
-                                           "-pix_fmt",   "yuv420p",
-                                           "-vf",        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                           "-r",         fps.str(),
-                                           "-f",         "mp4",
-                                           tmp.string()});
+  std::vector<std::string> args = {
+      "-nostdin", "-y",      "-loglevel", "error",     "-framerate",
+      fps.str(),  "-i",      pattern,     "-frames:v", std::to_string(scene_.frame_count()),
+      "-c:v",     "libx264", "-vf",       filters,     "-r",
+      fps.str()};
+  args.insert(args.end(), tags.begin(), tags.end());
+  args.insert(args.end(), {"-f", "mp4", tmp.string()});
+  const int status = run_program(*ffmpeg, args);
   if (status != 0) {
     io::discard_temporary(movie);
     throw IoError("ffmpeg failed (exit status " + std::to_string(status) + ") making " +
@@ -385,6 +412,7 @@ int FrameLoop::execute() {
         throw SceneError("--frames: " + (out_ / "particles" / frame_name(f, "ply")).string() +
                          " is missing (run 'wcsph simulate' first)");
     start_renderer();
+    mesh_writers_ = mesh_writers(scene_, out_, begin);
     for (int f = begin; f <= end; ++f) {
       const sim::Snapshot s = read_particles_ply(out_ / "particles" / frame_name(f, "ply"));
       StatsRow row;
@@ -406,6 +434,8 @@ int FrameLoop::execute() {
   if (options_.stage == Stage::kRun) start_renderer();
   int first = 0;
   if (options_.resume) first = load_checkpoint(*simulation);
+  particle_writers_ = particle_writers(scene_, out_, first);
+  if (options_.stage == Stage::kRun) mesh_writers_ = mesh_writers(scene_, out_, first);
 
   if (!options_.quiet) {
     std::string terms;
@@ -425,7 +455,7 @@ int FrameLoop::execute() {
       std::error_code ec;
       for (int f = total;; ++f) {
         bool any = false;
-        for (const char* ext : {"png", "ply"})
+        for (const char* ext : {"png", "ply", "vtp"})
           any |= fs::remove(out_ / dir / frame_name(f, ext), ec);
         if (!any) break;
       }
@@ -444,8 +474,7 @@ int FrameLoop::execute() {
         static_cast<double>(row.sim.steps) * static_cast<double>(simulation->fluid_count());
     const sim::Snapshot snapshot = simulation->snapshot();
     const auto tw = Clock::now();
-    if (scene_.output.particles)
-      write_particles_ply(out_ / "particles" / frame_name(frame, "ply"), snapshot);
+    for (auto& writer : particle_writers_) writer->write(frame, snapshot);
     total_write_ += seconds_since(tw);
     if (options_.stage == Stage::kRun) draw(frame, snapshot, row);
     total_sim_ += row.sim.sim_seconds;
