@@ -66,6 +66,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# mesh files (OBJ, STL, PLY) for scene shapes: read by scenes/ only, never by sim/
+find_package(assimp 5 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(sim)
