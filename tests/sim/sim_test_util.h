@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -14,9 +15,32 @@
 #include <vector>
 
 #include "sim/measure.h"
+#include "sim/neighbor_grid.h"
 #include "sim/simulation.h"
 
 namespace wcsph::sim::test {
+
+// m sum_q W(|x - q|) over every lattice point q = (i + 1/2) dx of space.
+template <int D, class K>
+double full_lattice_density(const VecD<D>& x, const K& kernel, double dx, double m) {
+  const int reach = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
+  std::array<int, 3> c{0, 0, 0}, lo{0, 0, 0}, hi{0, 0, 0};
+  for (int d = 0; d < D; ++d) {
+    c[d] = static_cast<int>(std::floor(x[d] / dx));
+    lo[d] = c[d] - reach;
+    hi[d] = c[d] + reach;
+  }
+  double s = 0.0;
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i) {
+        const int idx[3] = {i, j, k};
+        VecD<D> q;
+        for (int d = 0; d < D; ++d) q[d] = (idx[d] + 0.5) * dx;
+        s += kernel.W((x - q).norm());
+      }
+  return m * s;
+}
 
 inline Box box2(double x0, double y0, double x1, double y1) {
   Box b;

@@ -34,28 +34,6 @@ Config lattice_tank(int dim, KernelType kernel, WallModel walls) {
   return c;
 }
 
-// m sum_q W(|x - q|) over every lattice point q = (i + 1/2) dx of space.
-template <int D, class K>
-double full_lattice_density(const VecD<D>& x, const K& kernel, double dx, double m) {
-  const int reach = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
-  std::array<int, 3> c{0, 0, 0}, lo{0, 0, 0}, hi{0, 0, 0};
-  for (int d = 0; d < D; ++d) {
-    c[d] = static_cast<int>(std::floor(x[d] / dx));
-    lo[d] = c[d] - reach;
-    hi[d] = c[d] + reach;
-  }
-  double s = 0.0;
-  for (int k = lo[2]; k <= hi[2]; ++k)
-    for (int j = lo[1]; j <= hi[1]; ++j)
-      for (int i = lo[0]; i <= hi[0]; ++i) {
-        const int idx[3] = {i, j, k};
-        VecD<D> q;
-        for (int d = 0; d < D; ++d) q[d] = (idx[d] + 0.5) * dx;
-        s += kernel.W((x - q).norm());
-      }
-  return m * s;
-}
-
 // Largest |rho - rho_full| / rho0 over the particles more than the support below the surface,
 // and the same over the second row above the floor.
 struct LatticeError {
@@ -73,7 +51,7 @@ LatticeError lattice_error(const Config& c) {
       const VecD<D> x = sim.positions()[i];
       if (x[1] > top - 2.0 * h) continue;
       const double err =
-          std::abs(sim.densities()[i] - full_lattice_density<D>(x, kernel, dx, m)) / rho0;
+          std::abs(sim.densities()[i] - test::full_lattice_density<D>(x, kernel, dx, m)) / rho0;
       e.all = std::max(e.all, err);
       if (std::abs(x[1] - 1.5 * dx) < 1e-9) e.row2 = std::max(e.row2, err);
       ++e.checked;
@@ -119,7 +97,7 @@ TEST(LatticeWalls, TheSingleAkinciLayerIsShortInTheSecondRow) {
       if (row > 2 || x[0] < 2 * h || x[0] > 16 * dx - 2 * h || x[2] < 2 * h ||
           x[2] > 12 * dx - 2 * h)
         continue;
-      const double full = full_lattice_density<3>(x, kernel, dx, sim.particle_mass());
+      const double full = test::full_lattice_density<3>(x, kernel, dx, sim.particle_mass());
       worst[row] = std::max(worst[row], std::abs(sim.densities()[i] - full) / c.rest_density);
     }
     std::printf("%s: rows 1-3 max |rho - rho_lattice| / rho0 %.2e %.2e %.2e\n",
