@@ -1,0 +1,229 @@
+#include "sim/mesh_bvh.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+namespace wcsph::sim {
+
+namespace {
+
+constexpr double kInv4Pi = 0.25 / std::numbers::pi;
+
+// Traversal stack: the median split keeps the depth below log2(2^32 / kLeafSize) + 1 < 32, and a
+// depth-first walk holds at most one pending sibling per level.
+struct Stack {
+  std::uint32_t item[64] = {0};
+  int top = 1;  // the root
+  bool empty() const { return top == 0; }
+  std::uint32_t pop() { return item[--top]; }
+  void push(std::uint32_t i) { item[top++] = i; }
+};
+
+// Van Oosterom & Strackee 1983: the signed solid angle of triangle (a, b, c) seen from p, / 4 pi
+double triangle_winding(const Eigen::Vector3d& p, const Eigen::Vector3d& a0,
+                        const Eigen::Vector3d& b0, const Eigen::Vector3d& c0) {
+  const Eigen::Vector3d a = a0 - p, b = b0 - p, c = c0 - p;
+  const double la = a.norm(), lb = b.norm(), lc = c.norm();
+  const double num = a.dot(b.cross(c));
+  const double den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+  return 2.0 * std::atan2(num, den) * kInv4Pi;
+}
+
+}  // namespace
+
+// Barill et al. 2018 eq. 11-13 (see the header), r = centre - p:
+//   df_i/dr_j = (delta_ij / |r|^3 - 3 r_i r_j / |r|^5) / 4 pi,
+//   d2f_i/dr_j dr_k = (-3 (delta_ij r_k + delta_ik r_j + delta_jk r_i) / |r|^5
+//                      + 15 r_i r_j r_k / |r|^7) / 4 pi.
+double MeshBvh::far_field(const Node& n, const Eigen::Vector3d& r, double r2) {
+  const double inv_r2 = 1.0 / r2, inv_r3 = inv_r2 / std::sqrt(r2);
+  const double order0 = r.dot(n.area_sum);
+  const double order1 = n.moment.trace() - 3.0 * r.dot(n.moment.transpose() * r) * inv_r2;
+  double tr_ri = 0.0, diag = 0.0, rrr = 0.0;  // sum_i (T_i r)_i, r_i tr T_i, r_i r.T_i r
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d tr = n.second[i] * r;
+    tr_ri += tr[i];
+    diag += r[i] * n.second[i].trace();
+    rrr += r[i] * r.dot(tr);
+  }
+  const double order2 = 0.5 * (-3.0 * (2.0 * tr_ri + diag) + 15.0 * rrr * inv_r2) * inv_r2;
+  return (order0 + order1 + order2) * inv_r3 * kInv4Pi;
+}
+
+MeshBvh::MeshBvh(const TriangleMesh& mesh) {
+  const std::vector<bool> degenerate = degenerate_triangles(mesh);
+  tri_.reserve(mesh.size());
+  for (std::size_t t = 0; t < mesh.size(); ++t)
+    if (!degenerate[t]) tri_.push_back({mesh.corner(t, 0), mesh.corner(t, 1), mesh.corner(t, 2)});
+  if (tri_.empty()) return;
+  std::vector<Eigen::Vector3d> cen(tri_.size());
+  for (std::size_t t = 0; t < tri_.size(); ++t) cen[t] = (tri_[t].a + tri_[t].b + tri_[t].c) / 3.0;
+  nodes_.reserve(2 * tri_.size() / kLeafSize + 2);
+  build(0, static_cast<std::uint32_t>(tri_.size()), cen);
+  lo_ = nodes_[0].lo;
+  hi_ = nodes_[0].hi;
+}
+
+// Node over tri_[first, first + count): sorts that range about the median centroid on the
+// widest axis (nth_element on the index range, then the triangles permuted alike).
+std::uint32_t MeshBvh::build(std::uint32_t first, std::uint32_t count,
+                             std::vector<Eigen::Vector3d>& cen) {
+  const std::uint32_t id = static_cast<std::uint32_t>(nodes_.size());
+  nodes_.emplace_back();
+  Node n;
+  n.lo = n.hi = tri_[first].a;
+  n.centre.setZero();
+  n.area_sum.setZero();
+  double area = 0.0;
+  Eigen::Vector3d clo = cen[first], chi = cen[first];
+  for (std::uint32_t t = first; t < first + count; ++t) {
+    const Tri& tr = tri_[t];
+    for (const Eigen::Vector3d* v : {&tr.a, &tr.b, &tr.c}) {
+      n.lo = n.lo.cwiseMin(*v);
+      n.hi = n.hi.cwiseMax(*v);
+    }
+    const Eigen::Vector3d an = 0.5 * (tr.b - tr.a).cross(tr.c - tr.a);
+    n.area_sum += an;
+    area += an.norm();
+    n.centre += an.norm() * cen[t];
+    clo = clo.cwiseMin(cen[t]);
+    chi = chi.cwiseMax(cen[t]);
+  }
+  n.centre = area > 0.0 ? Eigen::Vector3d(n.centre / area) : Eigen::Vector3d(0.5 * (n.lo + n.hi));
+  n.moment.setZero();
+  for (Eigen::Matrix3d& m : n.second) m.setZero();
+  for (std::uint32_t t = first; t < first + count; ++t) {
+    const Tri& tr = tri_[t];
+    const Eigen::Vector3d an = 0.5 * (tr.b - tr.a).cross(tr.c - tr.a), d = cen[t] - n.centre;
+    Eigen::Matrix3d second = d * d.transpose();
+    for (const Eigen::Vector3d* v : {&tr.a, &tr.b, &tr.c}) {
+      n.radius = std::max(n.radius, (*v - n.centre).norm());
+      const Eigen::Vector3d e = *v - cen[t];
+      second += e * e.transpose() / 12.0;
+    }
+    n.moment += d * an.transpose();
+    for (int i = 0; i < 3; ++i) n.second[i] += an[i] * second;
+  }
+  if (count <= kLeafSize) {
+    n.first = first;
+    n.count = count;
+    nodes_[id] = n;
+    return id;
+  }
+  int axis = 0;
+  (chi - clo).maxCoeff(&axis);
+  const std::uint32_t half = count / 2;
+  std::vector<std::uint32_t> idx(count);
+  std::iota(idx.begin(), idx.end(), first);
+  std::nth_element(idx.begin(), idx.begin() + half, idx.end(),
+                   [&](std::uint32_t x, std::uint32_t y) {
+                     return cen[x][axis] < cen[y][axis] || (cen[x][axis] == cen[y][axis] && x < y);
+                   });
+  std::vector<Tri> tris(count);
+  std::vector<Eigen::Vector3d> cens(count);
+  for (std::uint32_t k = 0; k < count; ++k) {
+    tris[k] = tri_[idx[k]];
+    cens[k] = cen[idx[k]];
+  }
+  std::copy(tris.begin(), tris.end(), tri_.begin() + first);
+  std::copy(cens.begin(), cens.end(), cen.begin() + first);
+  nodes_[id] = n;
+  const std::uint32_t left = build(first, half, cen);
+  const std::uint32_t right = build(first + half, count - half, cen);
+  nodes_[id].left = left;
+  nodes_[id].right = right;
+  return id;
+}
+
+double MeshBvh::winding_number(const Eigen::Vector3d& p) const {
+  if (nodes_.empty()) return 0.0;
+  double w = 0.0;
+  Stack stack;
+  while (!stack.empty()) {
+    const Node& n = nodes_[stack.pop()];
+    const Eigen::Vector3d d = n.centre - p;
+    const double r2 = d.squaredNorm();
+    if (r2 > kFarRatio * kFarRatio * n.radius * n.radius) {
+      w += far_field(n, d, r2);
+    } else if (n.count > 0) {
+      for (std::uint32_t t = n.first; t < n.first + n.count; ++t)
+        w += triangle_winding(p, tri_[t].a, tri_[t].b, tri_[t].c);
+    } else {
+      stack.push(n.right);
+      stack.push(n.left);
+    }
+  }
+  return w;
+}
+
+double MeshBvh::winding_number_exact(const Eigen::Vector3d& p) const {
+  double w = 0.0;
+  for (const Tri& t : tri_) w += triangle_winding(p, t.a, t.b, t.c);
+  return w;
+}
+
+namespace {
+
+// Moller & Trumbore 1997: distance along dir to the triangle, or infinity
+double ray_triangle(const Eigen::Vector3d& o, const Eigen::Vector3d& dir, const Eigen::Vector3d& a,
+                    const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, pv = dir.cross(e2);
+  const double det = e1.dot(pv);
+  if (std::abs(det) < 1e-300) return kInf;
+  const double inv = 1.0 / det;
+  const Eigen::Vector3d tv = o - a;
+  const double u = tv.dot(pv) * inv;
+  if (u < 0.0 || u > 1.0) return kInf;
+  const Eigen::Vector3d qv = tv.cross(e1);
+  const double v = dir.dot(qv) * inv;
+  if (v < 0.0 || u + v > 1.0) return kInf;
+  const double t = e2.dot(qv) * inv;
+  return t > 0.0 ? t : kInf;
+}
+
+// entry distance of the ray into the box (slab test), infinity if it misses within tmax
+double ray_box(const Eigen::Vector3d& o, const Eigen::Vector3d& inv_dir, const Eigen::Vector3d& lo,
+               const Eigen::Vector3d& hi, double tmax) {
+  double t0 = 0.0, t1 = tmax;
+  for (int d = 0; d < 3; ++d) {
+    double a = (lo[d] - o[d]) * inv_dir[d], b = (hi[d] - o[d]) * inv_dir[d];
+    if (a > b) std::swap(a, b);
+    if (std::isnan(a) || std::isnan(b)) {  // parallel to the slab, on its plane
+      if (o[d] < lo[d] || o[d] > hi[d]) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return t0 <= t1 ? t0 : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+double MeshBvh::ray_distance(const Eigen::Vector3d& o, const Eigen::Vector3d& dir,
+                             double tmax) const {
+  double best = std::numeric_limits<double>::infinity();
+  if (nodes_.empty()) return best;
+  const Eigen::Vector3d inv_dir = dir.cwiseInverse();
+  Stack stack;
+  while (!stack.empty()) {
+    const Node& n = nodes_[stack.pop()];
+    if (!(ray_box(o, inv_dir, n.lo, n.hi, std::min(best, tmax)) < best)) continue;
+    if (n.count > 0) {
+      for (std::uint32_t t = n.first; t < n.first + n.count; ++t) {
+        const double d = ray_triangle(o, dir, tri_[t].a, tri_[t].b, tri_[t].c);
+        if (d <= tmax) best = std::min(best, d);
+      }
+    } else {
+      stack.push(n.right);
+      stack.push(n.left);
+    }
+  }
+  return best;
+}
+
+}  // namespace wcsph::sim
