@@ -10,12 +10,12 @@
 
 #include "sim/triangle_mesh.h"
 
-namespace wcsph::test {
+namespace wcsph::sim::test {
 
 // Unit sphere by subdividing an icosahedron `levels` times (20 * 4^levels triangles), vertices
 // projected onto the sphere.
-inline sim::TriangleMesh icosphere(int levels, double radius = 1.0) {
-  sim::TriangleMesh m;
+inline TriangleMesh icosphere(int levels, double radius = 1.0) {
+  TriangleMesh m;
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   const double v[12][3] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
                            {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
@@ -50,8 +50,8 @@ inline sim::TriangleMesh icosphere(int levels, double radius = 1.0) {
 }
 
 // Axis-aligned box [lo, hi] as 12 triangles.
-inline sim::TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  sim::TriangleMesh m;
+inline TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  TriangleMesh m;
   for (int k = 0; k < 8; ++k)
     m.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
                             k & 4 ? hi.z() : lo.z());
@@ -66,8 +66,8 @@ inline sim::TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector
 }
 
 // Torus about the y axis: ring radius R, tube radius r, n x k quads.
-inline sim::TriangleMesh torus(double R, double r, int n, int k) {
-  sim::TriangleMesh m;
+inline TriangleMesh torus(double R, double r, int n, int k) {
+  TriangleMesh m;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < k; ++j) {
       const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / k;
@@ -92,14 +92,14 @@ inline double torus_volume(double R, double r) {
 // A closed wedge (prism) whose two long faces meet at the x axis at `angle_deg`, seen from outside
 // as a sharp concave V opening upwards when `trough` (the solid below and beside the V), else a
 // sharp convex knife edge pointing up. Extends `len` along z.
-inline sim::TriangleMesh v_trough(double angle_deg, double depth, double width, double len) {
+inline TriangleMesh v_trough(double angle_deg, double depth, double width, double len) {
   // a block [-width, width] x [-depth - 1, 0] x [0, len] with a V cut from its top, apex at y =
   // -depth: profile (counter-clockwise, solid inside), then extruded
   const double half = std::tan(0.5 * angle_deg * std::numbers::pi / 180.0) * depth;
   const double prof[7][2] = {
       {-width, -depth - 0.5}, {width, -depth - 0.5}, {width, 0.0}, {half, 0.0},
       {0.0, -depth},          {-half, 0.0},          {-width, 0.0}};
-  sim::TriangleMesh m;
+  TriangleMesh m;
   const int np = 7;
   for (int e = 0; e < 2; ++e)
     for (const auto& p : prof) m.vertices.emplace_back(p[0], p[1], e * len);
@@ -120,4 +120,4 @@ inline sim::TriangleMesh v_trough(double angle_deg, double depth, double width, 
   return m;
 }
 
-}  // namespace wcsph::test
+}  // namespace wcsph::sim::test
