@@ -47,6 +47,12 @@ class MeshBvh {
   double ray_distance(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                       double tmax = std::numeric_limits<double>::infinity()) const;
 
+  // f(a, b, c) for every (non-degenerate) triangle, in the tree's order.
+  template <class F>
+  void for_each_triangle(F&& f) const {
+    for (const Tri& t : tri_) f(t.a, t.b, t.c);
+  }
+
   const Eigen::Vector3d& lo() const { return lo_; }
   const Eigen::Vector3d& hi() const { return hi_; }
   std::size_t triangle_count() const { return tri_.size(); }
