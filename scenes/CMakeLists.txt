@@ -6,6 +6,8 @@ target_compile_definitions(wcsph_scenes PUBLIC WCSPH_VERSION="${PROJECT_VERSION}
                                                WCSPH_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(wcsph_scenes PUBLIC sim surface render nlohmann_json::nlohmann_json
                                           CLI11::CLI11 Threads::Threads)
+# mesh files of scene shapes (scenes/mesh_file.cpp)
+target_link_libraries(wcsph_scenes PRIVATE assimp::assimp)
 
 add_executable(wcsph main.cpp)
 target_link_libraries(wcsph PRIVATE wcsph_scenes)
