@@ -61,81 +61,111 @@ MeshBvh::MeshBvh(const TriangleMesh& mesh) {
   if (tri_.empty()) return;
   std::vector<Eigen::Vector3d> cen(tri_.size());
   for (std::size_t t = 0; t < tri_.size(); ++t) cen[t] = (tri_[t].a + tri_[t].b + tri_[t].c) / 3.0;
+  std::vector<std::uint32_t> order(tri_.size());
+  std::iota(order.begin(), order.end(), 0u);
   nodes_.reserve(2 * tri_.size() / kLeafSize + 2);
-  build(0, static_cast<std::uint32_t>(tri_.size()), cen);
+  build(0, static_cast<std::uint32_t>(tri_.size()), order, cen);
+  std::vector<Tri> sorted(tri_.size());
+  for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = tri_[order[k]];
+  tri_ = std::move(sorted);
   lo_ = nodes_[0].lo;
   hi_ = nodes_[0].hi;
 }
 
-// Node over tri_[first, first + count): sorts that range about the median centroid on the
-// widest axis (nth_element on the index range, then the triangles permuted alike).
+// Node over order[first, first + count): splits that range about the median centroid on the
+// widest axis of the centroids (nth_element, ties by index: deterministic), then takes its sums
+// from the children's (a leaf: from its triangles), each moment moved to the node's centre.
 std::uint32_t MeshBvh::build(std::uint32_t first, std::uint32_t count,
-                             std::vector<Eigen::Vector3d>& cen) {
+                             std::vector<std::uint32_t>& order,
+                             const std::vector<Eigen::Vector3d>& cen) {
   const std::uint32_t id = static_cast<std::uint32_t>(nodes_.size());
   nodes_.emplace_back();
   Node n;
-  n.lo = n.hi = tri_[first].a;
+  n.first = first;
+  const auto begin = order.begin() + first, end = begin + count;
+  if (count <= kLeafSize) {
+    n.count = count;
+    leaf_sums(n, order, cen);
+  } else {
+    Eigen::Vector3d clo = cen[*begin], chi = clo;
+    for (auto it = begin; it != end; ++it) {
+      clo = clo.cwiseMin(cen[*it]);
+      chi = chi.cwiseMax(cen[*it]);
+    }
+    int axis = 0;
+    (chi - clo).maxCoeff(&axis);
+    const std::uint32_t half = count / 2;
+    std::nth_element(begin, begin + half, end, [&](std::uint32_t x, std::uint32_t y) {
+      return cen[x][axis] < cen[y][axis] || (cen[x][axis] == cen[y][axis] && x < y);
+    });
+    n.left = build(first, half, order, cen);
+    n.right = build(first + half, count - half, order, cen);
+    inner_sums(n, nodes_[n.left], nodes_[n.right]);
+  }
+  // the radius from the triangles' corners (exact: a tight ball opens fewer nodes)
+  for (auto it = begin; it != end; ++it)
+    for (const Eigen::Vector3d* v : {&tri_[*it].a, &tri_[*it].b, &tri_[*it].c})
+      n.radius = std::max(n.radius, (*v - n.centre).norm());
+  nodes_[id] = n;
+  return id;
+}
+
+void MeshBvh::leaf_sums(Node& n, const std::vector<std::uint32_t>& order,
+                        const std::vector<Eigen::Vector3d>& cen) const {
+  n.lo = n.hi = tri_[order[n.first]].a;
   n.centre.setZero();
   n.area_sum.setZero();
-  double area = 0.0;
-  Eigen::Vector3d clo = cen[first], chi = cen[first];
-  for (std::uint32_t t = first; t < first + count; ++t) {
-    const Tri& tr = tri_[t];
+  n.area = 0.0;
+  for (std::uint32_t k = n.first; k < n.first + n.count; ++k) {
+    const Tri& tr = tri_[order[k]];
     for (const Eigen::Vector3d* v : {&tr.a, &tr.b, &tr.c}) {
       n.lo = n.lo.cwiseMin(*v);
       n.hi = n.hi.cwiseMax(*v);
     }
     const Eigen::Vector3d an = 0.5 * (tr.b - tr.a).cross(tr.c - tr.a);
     n.area_sum += an;
-    area += an.norm();
-    n.centre += an.norm() * cen[t];
-    clo = clo.cwiseMin(cen[t]);
-    chi = chi.cwiseMax(cen[t]);
+    n.area += an.norm();
+    n.centre += an.norm() * cen[order[k]];
   }
-  n.centre = area > 0.0 ? Eigen::Vector3d(n.centre / area) : Eigen::Vector3d(0.5 * (n.lo + n.hi));
+  n.centre =
+      n.area > 0.0 ? Eigen::Vector3d(n.centre / n.area) : Eigen::Vector3d(0.5 * (n.lo + n.hi));
   n.moment.setZero();
   for (Eigen::Matrix3d& m : n.second) m.setZero();
-  for (std::uint32_t t = first; t < first + count; ++t) {
-    const Tri& tr = tri_[t];
-    const Eigen::Vector3d an = 0.5 * (tr.b - tr.a).cross(tr.c - tr.a), d = cen[t] - n.centre;
+  for (std::uint32_t k = n.first; k < n.first + n.count; ++k) {
+    const Tri& tr = tri_[order[k]];
+    const Eigen::Vector3d& c = cen[order[k]];
+    const Eigen::Vector3d an = 0.5 * (tr.b - tr.a).cross(tr.c - tr.a), d = c - n.centre;
     Eigen::Matrix3d second = d * d.transpose();
     for (const Eigen::Vector3d* v : {&tr.a, &tr.b, &tr.c}) {
-      n.radius = std::max(n.radius, (*v - n.centre).norm());
-      const Eigen::Vector3d e = *v - cen[t];
+      const Eigen::Vector3d e = *v - c;
       second += e * e.transpose() / 12.0;
     }
     n.moment += d * an.transpose();
     for (int i = 0; i < 3; ++i) n.second[i] += an[i] * second;
   }
-  if (count <= kLeafSize) {
-    n.first = first;
-    n.count = count;
-    nodes_[id] = n;
-    return id;
+}
+
+// With x_t - c = (x_t - c_child) + delta, delta = c_child - c:
+//   M = M_child + delta N_child^T,
+//   T_i = T_i,child + m_i delta^T + delta m_i^T + N_child,i delta delta^T (m_i = M_child column i).
+void MeshBvh::inner_sums(Node& n, const Node& a, const Node& b) {
+  n.lo = a.lo.cwiseMin(b.lo);
+  n.hi = a.hi.cwiseMax(b.hi);
+  n.area = a.area + b.area;
+  n.area_sum = a.area_sum + b.area_sum;
+  n.centre = n.area > 0.0 ? Eigen::Vector3d((a.area * a.centre + b.area * b.centre) / n.area)
+                          : Eigen::Vector3d(0.5 * (n.lo + n.hi));
+  n.moment.setZero();
+  for (Eigen::Matrix3d& m : n.second) m.setZero();
+  for (const Node* ch : {&a, &b}) {
+    const Eigen::Vector3d delta = ch->centre - n.centre;
+    n.moment += ch->moment + delta * ch->area_sum.transpose();
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d m = ch->moment.col(i);
+      n.second[i] += ch->second[i] + m * delta.transpose() + delta * m.transpose() +
+                     ch->area_sum[i] * delta * delta.transpose();
+    }
   }
-  int axis = 0;
-  (chi - clo).maxCoeff(&axis);
-  const std::uint32_t half = count / 2;
-  std::vector<std::uint32_t> idx(count);
-  std::iota(idx.begin(), idx.end(), first);
-  std::nth_element(idx.begin(), idx.begin() + half, idx.end(),
-                   [&](std::uint32_t x, std::uint32_t y) {
-                     return cen[x][axis] < cen[y][axis] || (cen[x][axis] == cen[y][axis] && x < y);
-                   });
-  std::vector<Tri> tris(count);
-  std::vector<Eigen::Vector3d> cens(count);
-  for (std::uint32_t k = 0; k < count; ++k) {
-    tris[k] = tri_[idx[k]];
-    cens[k] = cen[idx[k]];
-  }
-  std::copy(tris.begin(), tris.end(), tri_.begin() + first);
-  std::copy(cens.begin(), cens.end(), cen.begin() + first);
-  nodes_[id] = n;
-  const std::uint32_t left = build(first, half, cen);
-  const std::uint32_t right = build(first + half, count - half, cen);
-  nodes_[id].left = left;
-  nodes_[id].right = right;
-  return id;
 }
 
 double MeshBvh::winding_number(const Eigen::Vector3d& p) const {

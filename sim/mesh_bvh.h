@@ -67,12 +67,17 @@ class MeshBvh {
     Eigen::Vector3d area_sum;            // sum of area vectors (normal x area)
     Eigen::Matrix3d moment;              // M^T: sum_t d_t A_t^T
     Eigen::Matrix3d second[3];           // T_i = sum_t A_t,i S_t
+    double area = 0.0;                   // sum of |A_t|
     double radius = 0.0;                 // of the ball about centre holding the node's triangles
     std::uint32_t first = 0, count = 0;  // leaf: triangles [first, first + count)
     std::uint32_t left = 0, right = 0;   // inner: the children
   };
   static double far_field(const Node& n, const Eigen::Vector3d& r, double r2);
-  std::uint32_t build(std::uint32_t first, std::uint32_t count, std::vector<Eigen::Vector3d>& cen);
+  std::uint32_t build(std::uint32_t first, std::uint32_t count, std::vector<std::uint32_t>& order,
+                      const std::vector<Eigen::Vector3d>& cen);
+  void leaf_sums(Node& n, const std::vector<std::uint32_t>& order,
+                 const std::vector<Eigen::Vector3d>& cen) const;
+  static void inner_sums(Node& n, const Node& a, const Node& b);
 
   std::vector<Tri> tri_;
   std::vector<Node> nodes_;

@@ -1,6 +1,7 @@
 // Surface sampling of meshes and polygons (see sim/shapes.h for the method and why it does not
 // leak at thin parts and sharp corners).
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -8,7 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
-#include <unordered_map>
+#include <utility>
 
 #include "sim/shapes.h"
 
@@ -16,45 +17,84 @@ namespace wcsph::sim {
 
 namespace {
 
+// Open-addressing hash map from a cell key to the last sample kept in it (linear probing, a
+// power-of-two table at most half full): the thinning probes 3^D cells per candidate.
+class CellTable {
+ public:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  explicit CellTable(std::size_t expected) {
+    std::size_t size = 16;
+    while (size < 2 * expected) size *= 2;
+    keys_.assign(size, 0);
+    values_.assign(size, kNone);
+    mask_ = size - 1;
+  }
+  std::uint32_t find(std::uint64_t key) const {
+    for (std::size_t i = slot(key);; i = (i + 1) & mask_) {
+      if (values_[i] == kNone) return kNone;
+      if (keys_[i] == key) return values_[i];
+    }
+  }
+  // Stores value under key; returns the value it replaces (kNone if none).
+  std::uint32_t exchange(std::uint64_t key, std::uint32_t value) {
+    for (std::size_t i = slot(key);; i = (i + 1) & mask_) {
+      if (values_[i] == kNone) {
+        keys_[i] = key;
+        values_[i] = value;
+        if (++count_ * 2 > keys_.size()) grow();
+        return kNone;
+      }
+      if (keys_[i] == key) return std::exchange(values_[i], value);
+    }
+  }
+
+ private:
+  std::size_t slot(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ull) >> 20) & mask_;
+  }
+  void grow() {
+    std::vector<std::uint64_t> keys = std::move(keys_);
+    std::vector<std::uint32_t> values = std::move(values_);
+    keys_.assign(2 * keys.size(), 0);
+    values_.assign(2 * keys.size(), kNone);
+    mask_ = keys_.size() - 1;
+    count_ = 0;
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      if (values[i] != kNone) exchange(keys[i], values[i]);
+  }
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> values_;
+  std::size_t mask_ = 0, count_ = 0;
+};
+
 // Greedy thinning of the candidates in their order: keep one unless a kept sample within r faces
-// the same way. A hash grid of cells of r holds the kept samples (cell -> first kept, chained).
+// the same way. The table holds each cell's last kept sample, chained through `next`.
 template <int D>
 SurfaceSamples<D> thin(const SurfaceSamples<D>& cand, double r) {
   SurfaceSamples<D> out;
   const double inv = 1.0 / r, r2 = r * r;
   using Cell = std::array<std::int64_t, D>;
-  auto cell_of = [&](const VecD<D>& p) {
-    Cell c;
-    for (int d = 0; d < D; ++d) c[d] = static_cast<std::int64_t>(std::floor(p[d] * inv));
-    return c;
-  };
   auto key = [](const Cell& c) {  // 21 bits per axis (cells wrap beyond: only a slower probe)
     std::uint64_t k = 0;
     for (int d = 0; d < D; ++d) k = k << 21 | (static_cast<std::uint64_t>(c[d]) & 0x1fffff);
     return k;
   };
-  std::unordered_map<std::uint64_t, std::uint32_t> head;
-  head.reserve(cand.size());
+  CellTable head(cand.size() / 4 + 16);
   std::vector<std::uint32_t> next;
-  constexpr std::uint32_t kNone = 0xffffffffu;
   for (std::size_t i = 0; i < cand.size(); ++i) {
     const VecD<D>& p = cand.x[i];
-    const Cell c = cell_of(p);
+    Cell c;
+    for (int d = 0; d < D; ++d) c[d] = static_cast<std::int64_t>(std::floor(p[d] * inv));
     bool blocked = false;
     Cell q = c;
-    const int n3 = D == 3 ? 27 : 9;
-    for (int o = 0; o < n3 && !blocked; ++o) {
+    constexpr int kCells = D == 3 ? 27 : 9;
+    for (int o = 0; o < kCells && !blocked; ++o) {
       for (int d = 0, k = o; d < D; ++d, k /= 3) q[d] = c[d] + (k % 3) - 1;
-      const auto it = head.find(key(q));
-      if (it == head.end()) continue;
-      for (std::uint32_t j = it->second; j != kNone && !blocked; j = next[j])
+      for (std::uint32_t j = head.find(key(q)); j != CellTable::kNone && !blocked; j = next[j])
         blocked = (out.x[j] - p).squaredNorm() < r2 && out.n[j].dot(cand.n[i]) > kSameSideCos;
     }
     if (blocked) continue;
-    const std::uint32_t id = static_cast<std::uint32_t>(out.size());
-    auto [it, fresh] = head.try_emplace(key(c), id);
-    next.push_back(fresh ? kNone : it->second);
-    if (!fresh) it->second = id;
+    next.push_back(head.exchange(key(c), static_cast<std::uint32_t>(out.size())));
     out.x.push_back(p);
     out.n.push_back(cand.n[i]);
   }
@@ -72,7 +112,7 @@ void sweep_order(SurfaceSamples<D>& s) {
   std::vector<std::pair<double, std::uint32_t>> key(s.size());
   for (std::size_t i = 0; i < s.size(); ++i)
     key[i] = {s.x[i].dot(dir), static_cast<std::uint32_t>(i)};
-  std::sort(key.begin(), key.end());
+  tbb::parallel_sort(key.begin(), key.end());  // unique keys: one order on any thread count
   SurfaceSamples<D> out;
   out.x.reserve(s.size());
   out.n.reserve(s.size());

@@ -1,5 +1,7 @@
 #include "sim/triangle_mesh.h"
 
+#include <tbb/parallel_sort.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -86,7 +88,7 @@ std::vector<MeshEdge> edge_table(const TriangleMesh& mesh) {
                         static_cast<std::uint64_t>(t) << 1 | (a < b));
     }
   }
-  std::sort(half.begin(), half.end());
+  tbb::parallel_sort(half.begin(), half.end());  // unique entries: one order on any thread count
   std::vector<MeshEdge> edges;
   for (std::size_t i = 0; i < half.size();) {
     MeshEdge e;
