@@ -173,3 +173,23 @@ TEST(MeshFile, DegenerateTrianglesAreDropped) {
 
 }  // namespace
 }  // namespace wcsph::scenes
+
+namespace wcsph::scenes {
+namespace {
+
+// The shipped mesh (scenes/meshes/bowl.obj, written by make_bowl.py) is closed, outward and
+// holds the volume of its two hemispheres (2/3 pi (1 - 0.88^3) = 0.667, less the facets).
+TEST(MeshFile, ShippedBowlIsClosedAndOutward) {
+  const fs::path path = fs::path(WCSPH_SOURCE_DIR) / "scenes" / "meshes" / "bowl.obj";
+  const sim::TriangleMesh m = read_mesh_file(path);
+  const sim::MeshReport r = sim::inspect(m);
+  EXPECT_EQ(r.triangles, 3072u);
+  EXPECT_TRUE(r.closed());
+  EXPECT_EQ(r.misoriented_edges, 0u);
+  EXPECT_NEAR(sim::signed_volume(m), 0.6636, 1e-3);
+  EXPECT_NEAR(r.lo.y(), -1.0, 1e-9);
+  EXPECT_NEAR(r.hi.y(), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace wcsph::scenes
