@@ -17,6 +17,24 @@ namespace {
 inline constexpr double kMaxFillPoints = 1 << 28;  // lattice points tested (a flag byte each)
 inline constexpr long kFillBlock = 4;              // lattice points per block side
 
+constexpr std::uint8_t kInside = 1, kAmbiguous = 2;  // a lattice point's flags
+
+// The flagged points in lattice order (x fastest) into out, and the count of ambiguous ones.
+template <int D>
+void gather(const std::vector<std::uint8_t>& flags, const std::array<long, D>& i0,
+            const std::array<long, D>& n, const VecD<D>& origin, double dx, FillResult<D>& out) {
+  std::array<long, 3> c{0, 0, 0};
+  for (std::size_t idx = 0; idx < flags.size(); ++idx) {
+    if (flags[idx] & kAmbiguous) ++out.ambiguous;
+    if (flags[idx] & kInside) {
+      VecD<D> p;
+      for (int d = 0; d < D; ++d) p[d] = origin[d] + (static_cast<double>(i0[d] + c[d]) + 0.5) * dx;
+      out.points.push_back(p);
+    }
+    for (int d = 0; d < D && ++c[d] == n[d]; ++d) c[d] = 0;  // the next lattice index
+  }
+}
+
 // Tests the lattice points origin + (i + 1/2) dx in [lo, hi] in blocks of kFillBlock^D points.
 // A block that no surface element's bounding box touches holds no piece of the surface, so the
 // winding number is the same at all its points (locally constant off a closed surface; smooth
@@ -60,7 +78,6 @@ FillResult<D> fill_lattice(const VecD<D>& lo, const VecD<D>& hi, const VecD<D>& 
         for (long x = a[0]; x <= b[0]; ++x)
           near[static_cast<std::size_t>(x + nb[0] * (y + (D == 3 ? nb[1] * z : 0)))] = 1;
   });
-  constexpr std::uint8_t kInside = 1, kAmbiguous = 2;
   auto flag = [](double w) {
     return static_cast<std::uint8_t>(
         (w >= 0.5 ? kInside : 0) |
@@ -96,16 +113,7 @@ FillResult<D> fill_lattice(const VecD<D>& lo, const VecD<D>& hi, const VecD<D>& 
                            : shared;
         }
   });
-  std::array<long, 3> c{0, 0, 0};
-  for (std::size_t idx = 0; idx < flags.size(); ++idx) {
-    if (flags[idx] & kAmbiguous) ++out.ambiguous;
-    if (flags[idx] & kInside) {
-      VecD<D> p;
-      for (int d = 0; d < D; ++d) p[d] = origin[d] + (static_cast<double>(i0[d] + c[d]) + 0.5) * dx;
-      out.points.push_back(p);
-    }
-    for (int d = 0; d < D && ++c[d] == n[d]; ++d) c[d] = 0;  // the next lattice index
-  }
+  gather<D>(flags, i0, n, origin, dx, out);
   return out;
 }
 
