@@ -33,7 +33,7 @@ namespace wcsph::sim {
 
 class MeshBvh {
  public:
-  static constexpr int kLeafSize = 8;
+  static constexpr int kLeafSize = 16;
   static constexpr double kFarRatio = 2.0;
 
   // Degenerate triangles are left out (they subtend no solid angle and are never hit).
