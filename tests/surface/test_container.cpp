@@ -18,7 +18,7 @@ constexpr float kRho = 1000.0f;
 // Water in the tank's -x, -z corner, the outer layer pressed to 0.1 dx from the walls, as
 // particles are in the solver, up to y = 0.3 above the tank's top at 0.2 (the open top).
 std::vector<Eigen::Vector3f> pressed_block() {
-  std::vector<Eigen::Vector3f> x = test::lattice_box(10, 15, 10, kDx);
+  std::vector<Eigen::Vector3f> x = validation::lattice_box(10, 15, 10, kDx);
   for (auto& p : x)
     for (int a : {0, 2})
       if (p[a] < kDx) p[a] = 0.1f * kDx;
@@ -73,10 +73,10 @@ void expect_clipped(Method method) {
   const auto top = std::max_element(m.vertices.begin(), m.vertices.end(),
                                     [](const auto& a, const auto& b) { return a.y() < b.y(); });
   EXPECT_GT(top->y(), c.tank->max.y()) << "above the open top the water may rise";
-  const test::Topology t = test::topology(m);
+  const validation::Topology t = validation::mesh_topology(m);
   EXPECT_TRUE(t.closed()) << "clipping the field keeps the mesh watertight";
   EXPECT_EQ(test::normals_agree(m), 1.0) << "every face's normal agrees with its winding";
-  EXPECT_GT(test::volume(m), 0.0);
+  EXPECT_GT(validation::mesh_volume(m), 0.0);
 }
 
 TEST(Container, IsotropicMeshStaysInsideTheWallsAndOutOfObstacles) {
