@@ -23,6 +23,10 @@ template <int D>
 class UniformGrid {
  public:
   using Vec = VecD<D>;
+  // Cells a query may reach along an axis on the fast paths (the ball tables and the x runs by
+  // truncation): the solver's support is 2 cells (4 with the x split); beyond this the general
+  // query serves, and the y cache's fixed array stays small.
+  static constexpr int kMaxReach = 7;
 
   UniformGrid() = default;
   // Covers [lo, hi] with cells of size `cell`, cut x_split times finer along x (the rows of cells
@@ -120,7 +124,6 @@ class UniformGrid {
     const double r2 = radius * radius, slack = 1e-9;
     std::array<int, D> reach;
     for (int d = 0; d < D; ++d) reach[d] = static_cast<int>(std::ceil(radius * inv_cell_[d]));
-    constexpr int kMaxReach = 7;
     auto gap2 = [&](int d, int k) {  // squared, in length units
       const double g = std::max((k > 0 ? k - u[d] : (k < 0 ? u[d] - 1.0 - k : 0.0)) - slack, 0.0);
       return g * g * cell_[d] * cell_[d];
@@ -182,7 +185,7 @@ class UniformGrid {
     int boxes = 1;
     for (int d = 0; d < D; ++d) {
       ball_reach_[d] = static_cast<int>(std::ceil(radius * inv_cell_[d]));
-      if (ball_reach_[d] > 7) return;  // the general query serves such radii
+      if (ball_reach_[d] > kMaxReach) return;  // the general query serves such radii
       ball_bins_[d] =
           std::max(1, static_cast<int>(std::lround(kBallBins * cell_[d] / cell_[D - 1])));
       boxes *= ball_bins_[d];

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "sim/solver.h"
+#include "sim/solver_testing.h"
 #include "sim_test_util.h"
 
 namespace wcsph::sim {
@@ -165,7 +166,8 @@ std::vector<double> state_after(const Config& cfg, double t, Setup&& setup) {
 // an obstacle.
 template <int D>
 std::vector<double> densities_with_distance_limit(const Config& cfg, std::size_t limit) {
-  return state_after<D>(cfg, 0.05, [&](Solver<D>& s) { s.limit_search_distances(limit); });
+  return state_after<D>(cfg, 0.05,
+                        [&](Solver<D>& s) { SolverTestAccess::limit_search_distances(s, limit); });
 }
 
 TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
@@ -188,7 +190,8 @@ TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
 // kernels, both density methods, 2D and 3D.
 template <int D>
 std::vector<double> state_with_vector_loops(const Config& cfg, bool vector) {
-  return state_after<D>(cfg, 0.03, [&](Solver<D>& s) { s.vector_pair_loops(vector); });
+  return state_after<D>(cfg, 0.03,
+                        [&](Solver<D>& s) { SolverTestAccess::vector_pair_loops(s, vector); });
 }
 
 TEST(Solver, VectorPairLoopsGiveTheBitsOfTheScalarLoops) {

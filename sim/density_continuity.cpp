@@ -1,0 +1,100 @@
+// Continuity density rate (Monaghan 1992 eq. 3.3 with the Akinci 2012 wall term) plus the
+// delta-SPH density diffusion (Molteni & Colagrossi 2009, Comput. Phys. Commun. 180, eq. 9) with
+// the hydrostatic part of the density difference taken out (Fourtakas et al. 2019, Comput. Fluids
+// 190, eq. 18, the DualSPHysics DDT; here with the linearised Tait rho^H_a - rho^H_b =
+// rho0 g . x_ab / c^2):
+//   d rho_a/dt = sum_b m_b v_ab . grad W_ab + sum_k psi_k v_a . grad W_ak
+//              + delta h c sum_b V_b psi_ab . grad W_ab,
+//   psi_ab = 2 (rho_a - rho_b - rho0 g . x_ab / c^2) x_ab / (|x_ab|^2 + 0.01 h^2), V_b = m_b/rho_b.
+// Wall samples carry no density: no diffusion across the wall (a zero-flux wall), so the diffusion
+// stays antisymmetric, sum_a V_a (d rho_a/dt)_diff = 0. Called between kick and drift at the
+// positions and neighbour lists of the last evaluation: rho advances with the very velocities that
+// move x (the rate of the previous evaluation lags the drift velocity by one step, which amplifies
+// the acoustic mode at CFL 0.4 and makes a fine dam break blow up).
+#include <cmath>
+
+#include "sim/lanes.h"
+#include "sim/solver.h"
+
+namespace wcsph::sim {
+namespace {
+
+constexpr double kDelta = 0.1;          // delta-SPH diffusion coefficient (Molteni 2009)
+constexpr double kDiffusionEps = 0.01;  // the 0.01 h^2 of psi_ab's denominator
+constexpr double kCloseEps = 1e-12;     // pairs closer than 1e-6 h are taken at that distance
+
+}  // namespace
+
+template <int D>
+void Solver<D>::continuity_rate() {
+  with_kernel([&](const auto& kernel) { continuity_rate(kernel); });
+}
+
+template <int D>
+template <class K>
+void Solver<D>::continuity_rate(const K& kernel) {
+  const std::size_t n = x_.size();
+  const double m = mass_, eps_h2 = kDiffusionEps * h_ * h_, tiny2 = kCloseEps * h_ * h_;
+  const double diff = 2.0 * kDelta * h_ * c_ * m, hyd = rho0_ / (c_ * c_);
+  const Vec gh = hyd * g_;
+  // the records the gather reads, with the velocities of this kick
+  const bool gather = D == 3 && vector_pairs_;
+  if (gather)
+    for_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) state_[i] = {x_[i], p_over_rho2_[i], v_[i], rho_[i]};
+    });
+  for_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
+    const ChunkLists& lists = chunks_[c];
+    for (std::size_t i = b; i < e; ++i) {
+      const Vec xi = x_[i], vi = v_[i];
+      const double rhoi = rho_[i];
+      // lane partial sums (see lane_sum) of the convective and the diffusive rate
+      alignas(64) double pc[kLanes] = {}, pd[kLanes] = {};
+      const std::uint32_t* nb = lists.fluid.data() + fluid_list_begin_[i];
+      const std::uint32_t cnt = fluid_list_size_[i];
+      std::uint32_t t = 0;
+      if constexpr (D == 3) {
+        if (gather) {  // groups of eight on V8, the operations of the loop below
+          const double* base = reinterpret_cast<const double*>(state_.data());
+          V8 conv = zero8(), dif = zero8();
+          NeighborLanes nbr;
+          for (; t + 8 <= cnt; t += 8) {
+            if (!gather_neighbors8<true>(base, nb + t, xi, vi, tiny2, nbr))
+              break;  // a coincident pair: the rest by the loop below
+            const V8 r = sqrt(nbr.r2);
+            const V8 F = kernel.grad_factor(r, 1.0 / r);
+            const V8 ghx = gh[0] * nbr.x[0] + gh[1] * nbr.x[1] + gh[2] * nbr.x[2];
+            conv = conv + F * nbr.v_dot_x;
+            dif = dif + F * nbr.r2 / (nbr.r2 + eps_h2) * (rhoi - nbr.rho - ghx) / nbr.rho;
+          }
+          store(pc, conv);
+          store(pd, dif);
+        }
+      }
+      for (; t < cnt; ++t) {
+        const std::uint32_t j = nb[t];
+        const Vec xij = xi - x_[j];
+        const double r2 = std::max(xij.squaredNorm(), tiny2);
+        const double r = std::sqrt(r2);
+        const double F = kernel.grad_factor(r, 1.0 / r);  // grad W_ij = F x_ij
+        pc[t % kLanes] += F * (vi - v_[j]).dot(xij);
+        pd[t % kLanes] += F * r2 / (r2 + eps_h2) * (rhoi - rho_[j] - gh.dot(xij)) / rho_[j];
+      }
+      double convb = 0.0;
+      const std::uint32_t* bb = lists.boundary.data() + wall_list_begin_[i];
+      for (std::uint32_t k = 0, nk = wall_list_size_[i]; k < nk; ++k) {
+        const Sample& s = bnd_[bb[k]];
+        const Vec xik = xi - s.x;
+        const double r2 = std::max(xik.squaredNorm(), tiny2);
+        const double r = std::sqrt(r2);
+        convb += s.psi * kernel.grad_factor(r, 1.0 / r) * vi.dot(xik);
+      }
+      drho_[i] = m * lane_sum(pc) + convb + diff * lane_sum(pd);
+    }
+  });
+}
+
+template void Solver<2>::continuity_rate();
+template void Solver<3>::continuity_rate();
+
+}  // namespace wcsph::sim

@@ -1,0 +1,122 @@
+// The solver state in a binary stream, so a resumed run gives the same bytes as an uninterrupted
+// one: the scene's sizes (checked on load), then every per-particle array in the current order.
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+#include "sim/solver.h"
+
+namespace wcsph::sim {
+namespace {
+
+constexpr char kMagic[8] = {'W', 'C', 'S', 'P', 'H', 'S', '0', '1'};
+
+template <class T>
+void put(std::ostream& o, const T& v) {
+  o.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void put_vec(std::ostream& o, const std::vector<T>& v) {
+  put<std::uint64_t>(o, v.size());
+  o.write(reinterpret_cast<const char*>(v.data()),
+          static_cast<std::streamsize>(v.size() * sizeof(T)));
+}
+template <class T>
+T get(std::istream& i) {
+  T v{};
+  if (!i.read(reinterpret_cast<char*>(&v), sizeof(T)))
+    throw std::runtime_error("load_state: truncated stream");
+  return v;
+}
+template <class T>
+void get_vec(std::istream& i, std::vector<T>& v, std::size_t expect) {
+  const auto n = get<std::uint64_t>(i);
+  if (n != expect) throw std::runtime_error("load_state: array size does not match this scene");
+  std::vector<T> tmp(n);
+  if (!i.read(reinterpret_cast<char*>(tmp.data()), static_cast<std::streamsize>(n * sizeof(T))))
+    throw std::runtime_error("load_state: truncated stream");
+  v.swap(tmp);
+}
+
+}  // namespace
+
+template <int D>
+void Solver<D>::save_state(std::ostream& out) const {
+  out.write(kMagic, sizeof(kMagic));
+  put<std::int32_t>(out, D);
+  put<std::uint64_t>(out, x_.size());
+  put<std::uint64_t>(out, bx_.size());
+  put<double>(out, dx_);
+  put<double>(out, h_);
+  put<double>(out, c_);
+  put<double>(out, time_);
+  put<std::int64_t>(out, step_);
+  put_vec(out, x_);
+  put_vec(out, v_);
+  put_vec(out, a_);
+  put_vec(out, rho_);
+  put_vec(out, p_);
+  put_vec(out, p_over_rho2_);
+  put_vec(out, drho_);
+  put_vec(out, id_);
+  if (!out) throw std::runtime_error("save_state: write failed");
+}
+
+template <int D>
+void Solver<D>::load_state(std::istream& in) {
+  char magic[sizeof(kMagic)];
+  if (!in.read(magic, sizeof(magic)) || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
+    throw std::runtime_error("load_state: not a wcsph solver state");
+  if (get<std::int32_t>(in) != D) throw std::runtime_error("load_state: dimension mismatch");
+  const std::size_t n = x_.size();
+  if (get<std::uint64_t>(in) != n || get<std::uint64_t>(in) != bx_.size())
+    throw std::runtime_error("load_state: particle counts do not match this scene");
+  if (get<double>(in) != dx_ || get<double>(in) != h_ || get<double>(in) != c_)
+    throw std::runtime_error("load_state: spacing, h or speed of sound differ from this scene");
+  const double t = get<double>(in);
+  const auto s = get<std::int64_t>(in);
+  std::vector<Vec> x, v, a;
+  std::vector<double> rho, p, p_over_rho2, drho;
+  std::vector<std::uint32_t> id;
+  get_vec(in, x, n);
+  get_vec(in, v, n);
+  get_vec(in, a, n);
+  get_vec(in, rho, n);
+  get_vec(in, p, n);
+  get_vec(in, p_over_rho2, n);
+  get_vec(in, drho, drho_.size());
+  get_vec(in, id, n);
+  std::vector<char> seen(n, 0);
+  for (std::uint32_t k : id) {
+    if (k >= n || seen[k]) throw std::runtime_error("load_state: corrupt particle ids");
+    seen[k] = 1;
+  }
+  x_.swap(x);
+  v_.swap(v);
+  a_.swap(a);
+  rho_.swap(rho);
+  p_.swap(p);
+  p_over_rho2_.swap(p_over_rho2);
+  drho_.swap(drho);
+  id_.swap(id);
+  time_ = t;
+  step_ = s;
+  if (!drho_.empty()) {
+    // continuity: the next step's rate needs the neighbour lists of these positions; the saved
+    // arrays are in the cell order of these positions (sorted by the last evaluation), so the
+    // sort keeps the order and the lists are those of the uninterrupted run
+    sort_by_cell(true);
+    for_chunks(x_.size(),
+               [&](std::size_t c, std::size_t b, std::size_t e) { search_chunk(c, b, e); });
+  }
+  update_extrema();
+  check_finite();
+}
+
+template void Solver<2>::save_state(std::ostream&) const;
+template void Solver<3>::save_state(std::ostream&) const;
+template void Solver<2>::load_state(std::istream&);
+template void Solver<3>::load_state(std::istream&);
+
+}  // namespace wcsph::sim
