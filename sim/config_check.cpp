@@ -4,31 +4,104 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 
 namespace wcsph::sim {
 namespace {
 
-bool finite_box(const Box& b, int dim) {
-  for (int d = 0; d < dim; ++d)
-    if (!std::isfinite(b.min[d]) || !std::isfinite(b.max[d])) return false;
-  return true;
+// Containment is tested to this fraction of the tank's extent: a box written in decimal whose
+// face lies on a tank wall (0.1 + 0.2 vs 0.3) still counts as inside, at any scale.
+constexpr double kContainmentTolerance = 1e-9;
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
 }
 
 std::string box_str(const Box& b, int dim) {
-  std::ostringstream s;
-  s << "[";
-  for (int d = 0; d < dim; ++d) s << (d ? ", " : "") << b.min[d];
-  s << "]-[";
-  for (int d = 0; d < dim; ++d) s << (d ? ", " : "") << b.max[d];
-  s << "]";
-  return s.str();
+  std::string s = "[";
+  for (int d = 0; d < dim; ++d) s += (d ? ", " : "") + fmt(b.min[d]);
+  s += "]-[";
+  for (int d = 0; d < dim; ++d) s += (d ? ", " : "") + fmt(b.max[d]);
+  return s + "]";
 }
 
+void check_number(const std::string& key, double x, const Range& r) {
+  if (!r.contains(x)) throw ConfigError(key, "expected a number in " + r.str() + ", got " + fmt(x));
+}
+
+// A box: finite corners in kCoordinateRange, max > min on every axis.
+void check_box(const std::string& key, const Box& b, int dim) {
+  for (int d = 0; d < dim; ++d) {
+    check_number(key + ".min." + std::to_string(d), b.min[d], kCoordinateRange);
+    check_number(key + ".max." + std::to_string(d), b.max[d], kCoordinateRange);
+  }
+  for (int d = 0; d < dim; ++d)
+    if (!(b.max[d] > b.min[d]))
+      throw ConfigError(key + ".max", "expected max > min in every axis, got max[" +
+                                          std::to_string(d) + "] = " + fmt(b.max[d]) + " <= min[" +
+                                          std::to_string(d) + "] = " + fmt(b.min[d]));
+}
+
+bool inside(const Box& inner, const Box& outer, int dim, double tol) {
+  for (int d = 0; d < dim; ++d)
+    if (inner.min[d] < outer.min[d] - tol || inner.max[d] > outer.max[d] + tol) return false;
+  return true;
+}
+
+void check_numbers(const Config& c) {
+  check_number("particle_spacing", c.spacing, kSpacingRange);
+  check_number("fluid.rest_density", c.rest_density, kRestDensityRange);
+  for (int d = 0; d < c.dimension; ++d)
+    check_number("fluid.gravity." + std::to_string(d), c.gravity[d], kGravityRange);
+  if (c.viscosity)
+    check_number("effects.viscosity.alpha", c.viscosity->alpha, kViscosityAlphaRange);
+  if (c.surface_tension)
+    check_number("effects.surface_tension.kappa", c.surface_tension->kappa,
+                 kSurfaceTensionKappaRange);
+  check_number("solver.smoothing_ratio", c.smoothing_ratio, kSmoothingRatioRange);
+  check_number("solver.sound_factor", c.sound_factor, kSoundFactorRange);
+  if (c.speed_of_sound)
+    check_number("solver.speed_of_sound", *c.speed_of_sound, kSpeedOfSoundRange);
+  check_number("solver.cfl", c.cfl, kCflRange);
+  if (c.fixed_dt) check_number("solver.fixed_dt", *c.fixed_dt, kFixedDtRange);
+}
+
+// Every fluid block and obstacle inside the tank; every block at least a particle wide.
+void check_geometry(const Config& c) {
+  const int dim = c.dimension;
+  check_box("tank", c.tank, dim);
+  if (c.fluid_blocks.empty())
+    throw ConfigError("fluid_blocks", "expected at least one box, got none");
+  double extent = 0.0;  // a plain loop: Eigen's dynamic head() trips GCC 12 (see gravity_norm)
+  for (int d = 0; d < dim; ++d) extent = std::max(extent, c.tank.max[d] - c.tank.min[d]);
+  const double tol = kContainmentTolerance * extent;
+  for (std::size_t b = 0; b < c.fluid_blocks.size(); ++b) {
+    const std::string key = "fluid_blocks." + std::to_string(b);
+    const Box& f = c.fluid_blocks[b];
+    check_box(key, f, dim);
+    if (!inside(f, c.tank, dim, tol))
+      throw ConfigError(key, "the fluid block is not inside the tank: " + box_str(f, dim) +
+                                 " lies outside the tank " + box_str(c.tank, dim));
+    for (int d = 0; d < dim; ++d)
+      if (f.max[d] - f.min[d] < c.spacing * (1.0 - kContainmentTolerance))
+        throw ConfigError(key,
+                          "the fluid block holds no particle: each side must be at least "
+                          "particle_spacing = " +
+                              fmt(c.spacing) + ", got a side of " + fmt(f.max[d] - f.min[d]));
+  }
+  for (std::size_t b = 0; b < c.obstacles.size(); ++b) {
+    const std::string key = "obstacles." + std::to_string(b);
+    check_box(key, c.obstacles[b], dim);
+    if (!inside(c.obstacles[b], c.tank, dim, tol))
+      throw ConfigError(key, "the obstacle is not inside the tank");
+  }
+}
+
+// a plain loop: Eigen's dynamic head().norm() trips GCC 12's -Wmaybe-uninitialized in the AVX-512
+// intrinsics (GCC bug 105593)
 double gravity_norm(const Config& c) {
-  // a plain loop: Eigen's dynamic head().norm() trips GCC 12's -Wmaybe-uninitialized in the AVX-512
-  // intrinsics (GCC bug 105593)
   double s = 0.0;
   for (int d = 0; d < c.dimension; ++d) s += c.gravity[d] * c.gravity[d];
   return std::sqrt(s);
@@ -42,60 +115,25 @@ double water_height(const Config& c) {
 
 }  // namespace
 
+std::string Range::str() const {
+  return std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
+}
+
 void check_config(const Config& c) {
-  auto bad = [](const std::string& m) { throw std::invalid_argument("sim config: " + m); };
-  if (c.dimension != 2 && c.dimension != 3) bad("dimension must be 2 or 3");
-  const int dim = c.dimension;
-  if (!(c.spacing > 0.0) || !std::isfinite(c.spacing)) bad("spacing must be > 0");
-  if (!(c.rest_density > 0.0) || !std::isfinite(c.rest_density)) bad("rest_density must be > 0");
-  if (!(c.smoothing_ratio >= 0.5 && c.smoothing_ratio <= 4.0))
-    bad("smoothing_ratio must be in [0.5, 4]");
-  if (!(c.cfl > 0.0 && c.cfl <= 1.0)) bad("cfl must be in (0, 1]");
-  if (!(c.sound_factor > 0.0) || !std::isfinite(c.sound_factor)) bad("sound_factor must be > 0");
-  if (c.speed_of_sound && (!(*c.speed_of_sound > 0.0) || !std::isfinite(*c.speed_of_sound)))
-    bad("speed_of_sound must be > 0");
-  if (c.fixed_dt && (!(*c.fixed_dt > 0.0) || !std::isfinite(*c.fixed_dt)))
-    bad("fixed_dt must be > 0");
-  if (c.viscosity && (!(c.viscosity->alpha >= 0.0) || !std::isfinite(c.viscosity->alpha)))
-    bad("viscosity.alpha must be >= 0");
-  if (c.surface_tension &&
-      (!(c.surface_tension->kappa >= 0.0) || !std::isfinite(c.surface_tension->kappa)))
-    bad("surface_tension.kappa must be >= 0");
-  for (int d = 0; d < dim; ++d)
-    if (!std::isfinite(c.gravity[d])) bad("gravity must be finite");
-  if (!finite_box(c.tank, dim)) bad("tank must be finite");
-  for (int d = 0; d < dim; ++d)
-    if (!(c.tank.max[d] > c.tank.min[d])) bad("tank must have max > min on every axis");
-  if (c.fluid_blocks.empty()) bad("at least one fluid block is required");
-  double extent = 0.0;  // a plain loop: Eigen's dynamic head() trips GCC 12 (see gravity_norm)
-  for (int d = 0; d < dim; ++d) extent = std::max(extent, c.tank.max[d] - c.tank.min[d]);
-  const double tol = 1e-9 * extent;
-  for (std::size_t b = 0; b < c.fluid_blocks.size(); ++b) {
-    const Box& f = c.fluid_blocks[b];
-    if (!finite_box(f, dim)) bad("fluid block " + std::to_string(b) + " must be finite");
-    for (int d = 0; d < dim; ++d) {
-      if (!(f.max[d] > f.min[d]))
-        bad("fluid block " + std::to_string(b) + " must have max > min on every axis");
-      if (f.min[d] < c.tank.min[d] - tol || f.max[d] > c.tank.max[d] + tol)
-        bad("fluid block " + std::to_string(b) + " " + box_str(f, dim) + " lies outside the tank " +
-            box_str(c.tank, dim));
-    }
-  }
-  for (std::size_t b = 0; b < c.obstacles.size(); ++b) {
-    const Box& o = c.obstacles[b];
-    if (!finite_box(o, dim)) bad("obstacle " + std::to_string(b) + " must be finite");
-    for (int d = 0; d < dim; ++d)
-      if (!(o.max[d] > o.min[d]))
-        bad("obstacle " + std::to_string(b) + " must have max > min on every axis");
-  }
+  if (c.dimension != 2 && c.dimension != 3)
+    throw ConfigError("dimension",
+                      "expected an integer in [2, 3], got " + std::to_string(c.dimension));
+  check_numbers(c);
+  check_geometry(c);
 }
 
 double sound_speed(const Config& c) {
   if (c.speed_of_sound) return *c.speed_of_sound;
   const double v = std::sqrt(2.0 * gravity_norm(c) * water_height(c));
   if (!(v > 0.0))
-    throw std::invalid_argument(
-        "sim config: speed of sound is zero (no gravity or no water height): set speed_of_sound");
+    throw ConfigError("solver.speed_of_sound",
+                      "the speed of sound is zero (no gravity or no water height): set "
+                      "solver.speed_of_sound");
   return c.sound_factor * v;
 }
 

@@ -94,7 +94,8 @@ class Simulation {
  public:
   virtual ~Simulation() = default;
 
-  // Builds the particles and boundary samples. Throws std::invalid_argument on a bad config.
+  // Builds the particles and boundary samples. Throws ConfigError (sim/config_check.h, a
+  // std::invalid_argument naming the scene key) on a bad config.
   static std::unique_ptr<Simulation> create(const Config& config);
 
   // Steps until time() == t exactly (the last step is clipped). Throws SimulationError.

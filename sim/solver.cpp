@@ -17,6 +17,12 @@
 #include "sim/wall_lattice.h"
 
 namespace wcsph::sim {
+namespace {
+
+// Particle indices are 32-bit, and the search's list offsets too.
+constexpr std::size_t kMaxParticles = std::size_t{1} << 31;
+
+}  // namespace
 
 template <int D>
 Solver<D>::Solver(const Config& config)
@@ -49,9 +55,11 @@ Solver<D>::Solver(const Config& config)
   bgrid_.prepare_ball(support);
 
   const ParticleEstimate est = estimate_particles<D>(cfg_);
-  if (est.fluid == 0) throw std::invalid_argument("sim config: the fluid blocks hold no particle");
-  if (est.fluid + est.boundary >= (1ull << 31))
-    throw std::invalid_argument("sim config: too many particles");
+  if (est.fluid == 0) throw ConfigError("fluid_blocks", "the fluid blocks hold no particle");
+  if (est.fluid + est.boundary >= kMaxParticles)
+    throw ConfigError("particle_spacing", "the scene would create " +
+                                              std::to_string(est.fluid + est.boundary) +
+                                              " particles, more than the solver indexes");
   place_fluid(est.fluid);
   place_walls(est.boundary);
 
@@ -65,9 +73,9 @@ Solver<D>::Solver(const Config& config)
     const StepLimits lim = step_limits();
     if (*cfg_.fixed_dt > kFixedDtFactor * lim.min()) {
       std::ostringstream m;
-      m << "sim config: " << fixed_dt_excess(*cfg_.fixed_dt, lim, cfg_.cfl) << " by more than "
-        << kFixedDtFactor << "x";
-      throw std::invalid_argument(m.str());
+      m << fixed_dt_excess(*cfg_.fixed_dt, lim, cfg_.cfl) << " by more than " << kFixedDtFactor
+        << "x";
+      throw ConfigError("solver.fixed_dt", m.str());
     }
   }
 }
