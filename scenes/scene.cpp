@@ -11,6 +11,8 @@
 #include <optional>
 #include <sstream>
 
+#include "sim/config_check.h"
+
 namespace wcsph::scenes {
 
 using nlohmann::json;
@@ -88,6 +90,25 @@ class Section {
     return x;
   }
 
+  // A number of sim::Config: its range is sim::check_config's (named here in the type error).
+  double number(const std::string& key, std::optional<double> fallback, const sim::Range& range) {
+    used_.push_back(key);
+    if (!has(key)) {
+      if (fallback) return *fallback;
+      fail(key, "missing; expected a number in " + range.str());
+    }
+    const json& v = node_[key];
+    if (!v.is_number()) fail(key, "expected a number in " + range.str() + ", got " + describe(v));
+    return v.get<double>();
+  }
+  std::optional<double> optional_number(const std::string& key, const sim::Range& range) {
+    if (!has(key)) {
+      used_.push_back(key);
+      return std::nullopt;
+    }
+    return number(key, std::nullopt, range);
+  }
+
   std::optional<double> optional_number(const std::string& key, double lo, double hi,
                                         bool lo_open) {
     if (!has(key)) {
@@ -147,7 +168,8 @@ class Section {
     fail(key, "expected one of " + names + ", got " + describe(v));
   }
 
-  // A vector of `n` finite numbers, each in [lo, hi].
+  // A vector of `n` finite numbers, each in [lo, hi] (sim::Config's vectors: any finite number
+  // here, their range is sim::check_config's).
   Eigen::Vector3d vector(const std::string& key, std::optional<Eigen::Vector3d> fallback, int n,
                          double lo = -1e6, double hi = 1e6) {
     used_.push_back(key);
@@ -207,18 +229,16 @@ bool valid_name(const std::string& name) {
                      [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
 }
 
+// The range of a vector of sim::Config on reading: any finite number (sim::check_config checks).
+constexpr double kAnyNumber = std::numeric_limits<double>::infinity();
+
 sim::Box read_box(Section& parent, const std::string& key, const json& node, int dim,
                   const std::string& file) {
   (void)parent;
   Section s(node, key, file);
   sim::Box box;
-  box.min = s.vector("min", std::nullopt, dim);
-  box.max = s.vector("max", std::nullopt, dim);
-  for (int i = 0; i < dim; ++i)
-    if (!(box.max[i] > box.min[i]))
-      s.fail("max", "expected max > min in every axis, got max[" + std::to_string(i) +
-                        "] = " + fmt(box.max[i]) + " <= min[" + std::to_string(i) +
-                        "] = " + fmt(box.min[i]));
+  box.min = s.vector("min", std::nullopt, dim, -kAnyNumber, kAnyNumber);
+  box.max = s.vector("max", std::nullopt, dim, -kAnyNumber, kAnyNumber);
   s.finish();
   return box;
 }
@@ -234,18 +254,11 @@ std::vector<sim::Box> read_boxes(Section& parent, const std::string& key, int di
   const json& arr = parent.raw(key);
   if (!arr.is_array())
     parent.fail(key, "expected an array of {\"min\", \"max\"} boxes, got " + describe(arr));
-  if (required && arr.empty()) parent.fail(key, "expected at least one box, got none");
   if (arr.size() > 10000) parent.fail(key, "expected at most 10000 boxes");
   for (size_t i = 0; i < arr.size(); ++i)
     boxes.push_back(
         read_box(parent, parent.key_path(key) + "." + std::to_string(i), arr[i], dim, file));
   return boxes;
-}
-
-bool inside(const sim::Box& inner, const sim::Box& outer, int dim) {
-  for (int i = 0; i < dim; ++i)
-    if (inner.min[i] < outer.min[i] - 1e-12 || inner.max[i] > outer.max[i] + 1e-12) return false;
-  return true;
 }
 
 bool overlap(const sim::Box& a, const sim::Box& b, int dim) {
@@ -268,7 +281,7 @@ const std::vector<EffectEntry>& effect_table() {
       {"viscosity",
        [](Section& s, sim::Config& c) {
          sim::ViscosityParams p;
-         p.alpha = s.number("alpha", p.alpha, 0.0, 10.0);
+         p.alpha = s.number("alpha", p.alpha, sim::kViscosityAlphaRange);
          c.viscosity = p;
        },
        [](const sim::Config& c, json& out) {
@@ -277,7 +290,7 @@ const std::vector<EffectEntry>& effect_table() {
       {"surface_tension",
        [](Section& s, sim::Config& c) {
          sim::SurfaceTensionParams p;
-         p.kappa = s.number("kappa", p.kappa, 0.0, 1e6);
+         p.kappa = s.number("kappa", p.kappa, sim::kSurfaceTensionKappaRange);
          c.surface_tension = p;
        },
        [](const sim::Config& c, json& out) {
@@ -394,7 +407,7 @@ Scene parse_scene(const json& document, const std::string& file, const std::stri
   c.dimension = top.integer("dimension", 3, 2, 3);
   if (!top.has("dimension")) top.fail("dimension", "missing; expected 2 or 3");
   const int dim = c.dimension;
-  c.spacing = top.number("particle_spacing", std::nullopt, 0.0, 1e3, true);
+  c.spacing = top.number("particle_spacing", std::nullopt, sim::kSpacingRange);
   {
     if (!top.has("tank")) {
       top.raw("tank");
@@ -407,9 +420,9 @@ Scene parse_scene(const json& document, const std::string& file, const std::stri
 
   {
     Section s = top.child("fluid");
-    c.rest_density = s.number("rest_density", 1000.0, 0.0, 1e6, true);
+    c.rest_density = s.number("rest_density", 1000.0, sim::kRestDensityRange);
     const Eigen::Vector3d g0 = Eigen::Vector3d(0.0, -9.81, 0.0);
-    c.gravity = s.vector("gravity", g0, dim, -1e4, 1e4);
+    c.gravity = s.vector("gravity", g0, dim, -kAnyNumber, kAnyNumber);
     s.finish();
   }
   {
@@ -436,14 +449,27 @@ Scene parse_scene(const json& document, const std::string& file, const std::stri
     c.kernel = s.choice("kernel", c.kernel, kKernel);
     c.integrator = s.choice("integrator", c.integrator, kIntegrator);
     c.wall_model = s.choice("wall_model", c.wall_model, kWallModel);
-    c.smoothing_ratio = s.number("smoothing_ratio", c.smoothing_ratio, 0.5, 3.0);
-    c.sound_factor = s.number("sound_factor", c.sound_factor, 0.0, 1000.0, true);
-    c.speed_of_sound = s.optional_number("speed_of_sound", 0.0, 1e5, true);
-    c.cfl = s.number("cfl", c.cfl, 0.0, 1.0, true);
+    c.smoothing_ratio = s.number("smoothing_ratio", c.smoothing_ratio, sim::kSmoothingRatioRange);
+    c.sound_factor = s.number("sound_factor", c.sound_factor, sim::kSoundFactorRange);
+    c.speed_of_sound = s.optional_number("speed_of_sound", sim::kSpeedOfSoundRange);
+    c.cfl = s.number("cfl", c.cfl, sim::kCflRange);
     c.clamp_negative_pressure = s.boolean("clamp_negative_pressure", c.clamp_negative_pressure);
-    c.fixed_dt = s.optional_number("fixed_dt", 0.0, 1.0, true);
+    c.fixed_dt = s.optional_number("fixed_dt", sim::kFixedDtRange);
     s.finish();
   }
+  // The ranges and the geometry of sim::Config: the solver's own check, its failure reported at
+  // the field's key. Then the scene format's own rule: no water placed inside an obstacle (the
+  // solver would leave it out).
+  try {
+    sim::check_config(c);
+  } catch (const sim::ConfigError& e) {
+    top.fail(e.key(), e.detail());
+  }
+  for (size_t i = 0; i < c.fluid_blocks.size(); ++i)
+    for (size_t j = 0; j < c.obstacles.size(); ++j)
+      if (overlap(c.fluid_blocks[i], c.obstacles[j], dim))
+        top.fail("fluid_blocks." + std::to_string(i),
+                 "the fluid block overlaps obstacles." + std::to_string(j));
   {
     Section s = top.child("time");
     scene.time.end = s.number("end", scene.time.end, 0.0, 1e5);
@@ -517,25 +543,6 @@ Scene parse_scene(const json& document, const std::string& file, const std::stri
     s.finish();
   }
   top.finish();
-
-  // Geometry: every fluid block and obstacle inside the tank, no block in an obstacle.
-  for (size_t i = 0; i < c.fluid_blocks.size(); ++i) {
-    const std::string key = "fluid_blocks." + std::to_string(i);
-    const sim::Box& b = c.fluid_blocks[i];
-    if (!inside(b, c.tank, dim)) top.fail(key, "the fluid block is not inside the tank");
-    for (int a = 0; a < dim; ++a)
-      if (b.max[a] - b.min[a] < c.spacing * (1.0 - 1e-9))
-        top.fail(key,
-                 "the fluid block holds no particle: each side must be at least "
-                 "particle_spacing = " +
-                     fmt(c.spacing) + ", got a side of " + fmt(b.max[a] - b.min[a]));
-    for (size_t j = 0; j < c.obstacles.size(); ++j)
-      if (overlap(b, c.obstacles[j], dim))
-        top.fail(key, "the fluid block overlaps obstacles." + std::to_string(j));
-  }
-  for (size_t j = 0; j < c.obstacles.size(); ++j)
-    if (!inside(c.obstacles[j], c.tank, dim))
-      top.fail("obstacles." + std::to_string(j), "the obstacle is not inside the tank");
 
   // Size: refuse before anything is allocated.
   {
