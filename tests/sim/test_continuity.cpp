@@ -61,9 +61,9 @@ TEST(Continuity, HydrostaticTank2DSettles) {
   check_hydrostatic(continuity(test::hydrostatic_2d()));
 }
 
-// The coarse 3D tank (H/dx = 10) whose summation-density pressure is 9.2 % high with the single
-// Akinci layer (3.5 % with the lattice walls, test_hydrostatic.cpp): the continuity density holds
-// it within the same 5 % (3.3 %; 0.38 % with the lattice walls).
+// The coarse 3D tank (H/dx = 10) whose summation-density pressure the single Akinci layer leaves
+// ~9 % off (test_hydrostatic.cpp, docs/decisions.md): the continuity density holds it within 5 %
+// on those walls and on the lattice walls.
 TEST(Continuity, HydrostaticTank3DCoarseSettles) {
   check_hydrostatic(continuity(test::hydrostatic_3d()));
 }

@@ -1,11 +1,13 @@
 // Hard cases of issue 11 at the solver level: each stays finite and physical, or stops with a
 // clear message.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "sim/solver.h"
 #include "sim_test_util.h"
@@ -145,11 +147,9 @@ TEST(HardCases, ParticlePushedOutIsCountedAndPutBack) {
   EXPECT_GT(clamped, 0u);
 }
 
-// A 2 m column of water slams into the far wall past a low obstacle (2D, dx = 0.04 m, up to
-// 6 m/s): no particle ends a step through a wall or inside the obstacle, everything stays finite,
-// and the mechanical energy (kinetic + potential) never exceeds its initial value by more than 1 %.
-// Returns the number of particles the solver had to put back.
-std::size_t slam_tall_column(WallModel walls = Config{}.wall_model) {
+// A 2 m column of water that slams into the far wall past a low obstacle (2D, dx = 0.04 m, up to
+// 6 m/s).
+Config tall_column(WallModel walls) {
   Config c;
   c.wall_model = walls;
   c.dimension = 2;
@@ -158,7 +158,14 @@ std::size_t slam_tall_column(WallModel walls = Config{}.wall_model) {
   c.fluid_blocks = {test::box2(0.0, 0.0, 0.6, 2.0)};
   c.obstacles = {test::box2(1.6, 0.0, 1.84, 0.24)};
   c.viscosity = ViscosityParams{0.1};
-  auto sim = Simulation::create(c);
+  return c;
+}
+
+// The slam for 2 s: no particle ends a step through a wall or inside the obstacle, everything
+// stays finite, and the mechanical energy (kinetic + potential) never exceeds its initial value by
+// more than 1 %. Returns the number of particles the solver had to put back.
+std::size_t slam_tall_column(WallModel walls = Config{}.wall_model) {
+  auto sim = Simulation::create(tall_column(walls));
   const FrameStats start = sim->current_stats();
   const double e0 = start.kinetic_energy + start.potential_energy;
   FrameStats st;
@@ -184,27 +191,40 @@ std::size_t slam_tall_column(WallModel walls = Config{}.wall_model) {
   return put_back;
 }
 
-TEST(HardCases, TallColumnSlamsIntoTheWall) {
-  slam_tall_column();
-}
-
-// The walls hold by themselves: no particle needs putting back. (With the offset layer alone the
-// obstacle's convex top corners were rounded off and 32 particles grazed into the box there; the
-// diagonal twins of its edge samples close that, see generate_boundary.)
-TEST(HardCases, TallColumnNeedsNoPutBack) {
+// The walls hold by themselves: no particle needs putting back (the obstacle's convex corners
+// hold by the diagonal twins of its edge samples, see generate_boundary).
+TEST(HardCases, TallColumnSlamsIntoTheWallAndNeedsNoPutBack) {
   EXPECT_EQ(slam_tall_column(), 0u);
 }
 
-// The same with the lattice walls (WallModel::kAdamiLattice): 10 put-backs at the floor, the far
-// wall and the box's top corner without the core repulsion of the first wall row, 0 with it.
+// The violent slam (splashes, put-back paths, the clamp of negative pressure) on one thread and
+// on three: the same bits, every particle's position, velocity, density and pressure.
+TEST(HardCases, TallColumnSlamGivesTheSameBitsOnAnyThreadCount) {
+  auto run = [](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    auto sim = Simulation::create(tall_column(Config{}.wall_model));
+    FrameStats st;
+    sim->advance_to(0.6, st);  // past the slam into the far wall
+    EXPECT_GT(st.max_speed, 3.0);
+    const Snapshot s = sim->snapshot();
+    std::vector<float> all;
+    for (const auto* f : {&s.x, &s.y, &s.vx, &s.vy, &s.density, &s.pressure})
+      all.insert(all.end(), f->begin(), f->end());
+    return all;
+  };
+  EXPECT_TRUE(run(1) == run(3));
+}
+
+// The same walls-hold-by-themselves with the lattice walls (WallModel::kAdamiLattice), held by
+// the core repulsion of the first wall row (wall_adami2012.h).
 TEST(HardCases, TallColumnNeedsNoPutBackWithLatticeWalls) {
   EXPECT_EQ(slam_tall_column(WallModel::kAdamiLattice), 0u);
 }
 
 // A 3D dam break into a box standing on the floor (dx = 0.025 m, up to ~1.7 m/s): the walls hold
-// by themselves, no particle needs putting back and none ends inside the box. Before the box's
-// floor-side faces were left open and its face layers carried down to the floor's layer, fluid
-// crept under the face layer near the floor (74 put-backs; 16 with the edge twins alone).
+// by themselves, no particle needs putting back and none ends inside the box (the box's
+// floor-side faces are left open and its face layers run down to the floor's layer, so no fluid
+// creeps under them).
 void obstacle_on_the_floor(WallModel walls) {
   Config c;
   c.wall_model = walls;
@@ -238,8 +258,8 @@ TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBack) {
   obstacle_on_the_floor(Config{}.wall_model);
 }
 
-// With the lattice walls: 52 put-backs on the box's front face (stagnating flow in the hollows of
-// its first wall row) without the core repulsion, 0 with it.
+// With the lattice walls, held by the core repulsion where flow stagnates in the hollows of the
+// box's first wall row.
 TEST(HardCases, ObstacleOnTheFloor3DNeedsNoPutBackWithLatticeWalls) {
   obstacle_on_the_floor(WallModel::kAdamiLattice);
 }
