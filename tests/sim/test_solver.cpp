@@ -184,10 +184,10 @@ TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
   }
 }
 
-// With AVX-512 the density sum and the 3D force loop evaluate groups of eight neighbours in
-// registers (kernels.h templates on an eight-double type), and so does the continuity rate: the
-// scalar loops give the same bits, every term on (viscosity, cohesion, walls, an obstacle), both
-// kernels, both density methods, 2D and 3D.
+// The density sum, the 3D force loop and the continuity rate evaluate groups of eight neighbours
+// on V8 (sim/lanes.h: AVX-512 registers or, in a portable build, an array of eight; kernels.h
+// templates on it): the scalar loops give the same bits, every term on (viscosity, cohesion,
+// walls, an obstacle), both kernels, both density methods, 2D and 3D, in every build.
 template <int D>
 std::vector<double> state_with_vector_loops(const Config& cfg, bool vector) {
   return state_after<D>(cfg, 0.03,
