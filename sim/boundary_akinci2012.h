@@ -68,10 +68,9 @@ struct WallPairParams {
 // mirror factor; with kVisc the friction of eq. 11-13) from its wall list: in blocks as the fluid
 // neighbours (gather, vectorised scalars, sums in list order: the bits of a plain loop).
 template <int D, class K, bool kVisc>
-VecD<D> akinci_wall_acceleration(const K& kernel, const WallSample<D>* samples,
-                                 const std::uint32_t* list, std::uint32_t count, const VecD<D>& xa,
-                                 const VecD<D>& va, double p_over_rho2_a,
-                                 const WallPairParams& pp) {
+[[gnu::always_inline]] inline VecD<D> akinci_wall_acceleration(
+    const K& kernel, const WallSample<D>* samples, const std::uint32_t* list, std::uint32_t count,
+    const VecD<D>& xa, const VecD<D>& va, double p_over_rho2_a, const WallPairParams& pp) {
   VecD<D> acc = VecD<D>::Zero();
   for (std::uint32_t tb = 0; tb < count; tb += kBlock) {
     const std::uint32_t nt = std::min<std::uint32_t>(kBlock, count - tb);

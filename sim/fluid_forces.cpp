@@ -33,9 +33,9 @@ VecD<D> tie_direction() {
 // into the lanes there (the operations of scalar_pairs); returns how many were done: a multiple
 // of eight, short of nt where a coincident pair is left to scalar_pairs.
 template <class K, bool kVisc, bool kSurf>
-std::uint32_t pairs_in_lanes(const K& kernel, const FluidState<3>* records, const std::uint32_t* nb,
-                             std::uint32_t nt, const FluidState<3>& a, const FluidPairParams& pp,
-                             V8* acc, V8* coh) {
+[[gnu::always_inline]] inline std::uint32_t pairs_in_lanes(
+    const K& kernel, const FluidState<3>* records, const std::uint32_t* nb, std::uint32_t nt,
+    const FluidState<3>& a, const FluidPairParams& pp, V8* acc, V8* coh) {
   const double* base = reinterpret_cast<const double*>(records);
   NeighborLanes nbr;
   std::uint32_t t = 0;
@@ -61,9 +61,11 @@ std::uint32_t pairs_in_lanes(const K& kernel, const FluidState<3>* records, cons
 // pairs get the tie direction), the pair scalars in a loop without gathers or sums that the
 // compiler vectorises, then summed into the lanes (the tail to whole lanes with zero terms).
 template <int D, class K, bool kVisc, bool kSurf>
-void scalar_pairs(const K& kernel, const FluidState<D>* records, const std::uint32_t* nb,
-                  std::uint32_t t0, std::uint32_t nt, std::size_t i, const FluidState<D>& a,
-                  const FluidPairParams& pp, V8* acc, V8* coh) {
+[[gnu::always_inline]] inline void scalar_pairs(const K& kernel, const FluidState<D>* records,
+                                                const std::uint32_t* nb, std::uint32_t t0,
+                                                std::uint32_t nt, std::size_t i,
+                                                const FluidState<D>& a, const FluidPairParams& pp,
+                                                V8* acc, V8* coh) {
   alignas(64) double xab[D][kBlock], r2[kBlock], prb[kBlock], coef[kBlock];
   [[maybe_unused]] alignas(64) double vx[kBlock], rhob[kBlock], w[kBlock];
   for (std::uint32_t t = t0; t < nt; ++t) {

@@ -101,9 +101,12 @@ class Solver final : public Simulation {
   void density_pass();
   template <class K, bool kCont>
   void density_pass(const K& kernel);
+  // per particle, inlined into their pass: the fused loop stays one loop
   template <class K>
-  double summed_density(const K& kernel, std::size_t i, const ChunkLists& lists,
-                        const DistanceBuffer& d2, std::size_t block_begin) const;
+  [[gnu::always_inline]] inline double summed_density(const K& kernel, std::size_t i,
+                                                      const ChunkLists& lists,
+                                                      const DistanceBuffer& d2,
+                                                      std::size_t block_begin) const;
   void update_pressure(std::size_t i);
   // wall_adami2012.cpp
   void wall_pressure();
@@ -114,8 +117,9 @@ class Solver final : public Simulation {
   template <class K, bool kVisc, bool kSurf>
   void force_pass(const K& kernel);
   template <class K, bool kVisc, bool kSurf>
-  Vec fluid_acceleration(const K& kernel, std::size_t i, const ChunkLists& lists,
-                         const FluidPairParams& pp) const;
+  [[gnu::always_inline]] inline Vec fluid_acceleration(const K& kernel, std::size_t i,
+                                                       const ChunkLists& lists,
+                                                       const FluidPairParams& pp) const;
   // density_continuity.cpp
   void continuity_rate();
   template <class K>

@@ -38,11 +38,10 @@ struct CoreRepulsion {
 // The wall acceleration of particle a from its wall list: eq. 29 with p_w / rho_w^2 of each
 // sample, the core repulsion, and with kVisc the wall viscosity.
 template <int D, class K, bool kVisc>
-VecD<D> adami_wall_acceleration(const K& kernel, const WallSample<D>* samples,
-                                const double* wall_p_over_rho2, const std::uint32_t* list,
-                                std::uint32_t count, const VecD<D>& xa, const VecD<D>& va,
-                                double p_over_rho2_a, const WallPairParams& pp,
-                                const CoreRepulsion& core) {
+[[gnu::always_inline]] inline VecD<D> adami_wall_acceleration(
+    const K& kernel, const WallSample<D>* samples, const double* wall_p_over_rho2,
+    const std::uint32_t* list, std::uint32_t count, const VecD<D>& xa, const VecD<D>& va,
+    double p_over_rho2_a, const WallPairParams& pp, const CoreRepulsion& core) {
   VecD<D> acc = VecD<D>::Zero();
   for (std::uint32_t t = 0; t < count; ++t) {
     const WallSample<D>& s = samples[list[t]];
