@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "sim/solver.h"
+#include "sim/solver_testing.h"
 #include "sim_test_util.h"
 
 namespace wcsph::sim {
@@ -165,7 +166,8 @@ std::vector<double> state_after(const Config& cfg, double t, Setup&& setup) {
 // an obstacle.
 template <int D>
 std::vector<double> densities_with_distance_limit(const Config& cfg, std::size_t limit) {
-  return state_after<D>(cfg, 0.05, [&](Solver<D>& s) { s.limit_search_distances(limit); });
+  return state_after<D>(cfg, 0.05,
+                        [&](Solver<D>& s) { SolverTestAccess::limit_search_distances(s, limit); });
 }
 
 TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
@@ -182,13 +184,14 @@ TEST(Solver, DensityFromSearchDistancesEqualsDensityFromPositions) {
   }
 }
 
-// With AVX-512 the density sum and the 3D force loop evaluate groups of eight neighbours in
-// registers (kernels.h templates on an eight-double type), and so does the continuity rate: the
-// scalar loops give the same bits, every term on (viscosity, cohesion, walls, an obstacle), both
-// kernels, both density methods, 2D and 3D.
+// The density sum, the 3D force loop and the continuity rate evaluate groups of eight neighbours
+// on V8 (sim/lanes.h: AVX-512 registers or, in a portable build, an array of eight; kernels.h
+// templates on it): the scalar loops give the same bits, every term on (viscosity, cohesion,
+// walls, an obstacle), both kernels, both density methods, 2D and 3D, in every build.
 template <int D>
 std::vector<double> state_with_vector_loops(const Config& cfg, bool vector) {
-  return state_after<D>(cfg, 0.03, [&](Solver<D>& s) { s.vector_pair_loops(vector); });
+  return state_after<D>(cfg, 0.03,
+                        [&](Solver<D>& s) { SolverTestAccess::vector_pair_loops(s, vector); });
 }
 
 TEST(Solver, VectorPairLoopsGiveTheBitsOfTheScalarLoops) {
