@@ -149,23 +149,49 @@ bool inside_box(const VecD<D>& p, const Box& b) {
 }
 
 // Lattice inside each fluid block, first particle dx/2 from the block's min corner; x fastest.
+// Overlapping blocks fill their union once: a point strictly inside an earlier block is left to
+// that block. Per row, the x ranges of the earlier blocks that hold the row are merged into
+// disjoint open intervals and walked with x, so the cost stays linear in the points.
 template <int D, class F>
 void generate_fluid(const Config& c, F&& emit) {
   const double dx = c.spacing;
-  for (const Box& b : c.fluid_blocks) {
+  std::vector<std::pair<double, double>> taken;
+  for (std::size_t bi = 0; bi < c.fluid_blocks.size(); ++bi) {
+    const Box& b = c.fluid_blocks[bi];
     std::array<long, 3> n{1, 1, 1};
     for (int d = 0; d < D; ++d)
       n[d] = std::max(0L, static_cast<long>(std::floor((b.max[d] - b.min[d]) / dx + 1e-6)));
     for (long k = 0; k < n[2]; ++k)
-      for (long j = 0; j < n[1]; ++j)
+      for (long j = 0; j < n[1]; ++j) {
+        VecD<D> p;
+        const long idx[3] = {0, j, k};
+        for (int d = 1; d < D; ++d) p[d] = b.min[d] + (static_cast<double>(idx[d]) + 0.5) * dx;
+        taken.clear();
+        for (std::size_t e = 0; e < bi; ++e) {
+          const Box& o = c.fluid_blocks[e];
+          bool holds_row = true;
+          for (int d = 1; d < D; ++d) holds_row = holds_row && p[d] > o.min[d] && p[d] < o.max[d];
+          if (holds_row) taken.emplace_back(o.min[0], o.max[0]);
+        }
+        std::sort(taken.begin(), taken.end());
+        std::size_t merged = 0;
+        for (std::size_t r = 1; r < taken.size(); ++r) {
+          if (taken[r].first < taken[merged].second)
+            taken[merged].second = std::max(taken[merged].second, taken[r].second);
+          else
+            taken[++merged] = taken[r];
+        }
+        if (!taken.empty()) taken.resize(merged + 1);
+        std::size_t t = 0;
         for (long i = 0; i < n[0]; ++i) {
-          VecD<D> p;
-          const long idx[3] = {i, j, k};
-          for (int d = 0; d < D; ++d) p[d] = b.min[d] + (static_cast<double>(idx[d]) + 0.5) * dx;
+          p[0] = b.min[0] + (static_cast<double>(i) + 0.5) * dx;
+          while (t < taken.size() && taken[t].second <= p[0]) ++t;
+          if (t < taken.size() && taken[t].first < p[0]) continue;
           bool blocked = false;
           for (const Box& o : c.obstacles) blocked = blocked || inside_box<D>(p, o);
           if (!blocked) emit(p, b);
         }
+      }
   }
 }
 
@@ -1683,6 +1709,32 @@ void Solver<D>::load_state(std::istream& in) {
   get_vec(in, pr, n);
   get_vec(in, drho, drho_.size());
   get_vec(in, id, n);
+  // Every value before any use: the cell sort below indexes the grid with the positions.
+  if (!std::isfinite(t) || t < 0.0) throw std::runtime_error("load_state: time is not a time >= 0");
+  if (s < 0) throw std::runtime_error("load_state: step count is negative");
+  auto finite = [](const auto& values, const char* field) {
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      bool ok;
+      if constexpr (std::is_same_v<std::decay_t<decltype(values[i])>, double>)
+        ok = std::isfinite(values[i]);
+      else
+        ok = values[i].allFinite();
+      if (!ok)
+        throw std::runtime_error(std::string("load_state: ") + field + " of particle slot " +
+                                 std::to_string(i) + " is not finite");
+    }
+  };
+  finite(x, "position");
+  finite(v, "velocity");
+  finite(a, "acceleration");
+  finite(rho, "density");
+  finite(p, "pressure");
+  finite(pr, "pressure / density^2");
+  finite(drho, "density rate");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(rho[i] > 0.0 && rho[i] < kDensityLimit * rho0_))
+      throw std::runtime_error("load_state: density of particle slot " + std::to_string(i) +
+                               " is outside (0, " + std::to_string(kDensityLimit) + " rho0)");
   std::vector<char> seen(n, 0);
   for (std::uint32_t k : id) {
     if (k >= n || seen[k]) throw std::runtime_error("load_state: corrupt particle ids");
