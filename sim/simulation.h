@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cstddef>
 #include <iosfwd>
 #include <memory>
@@ -97,8 +98,10 @@ class Simulation {
   // Builds the particles and boundary samples. Throws std::invalid_argument on a bad config.
   static std::unique_ptr<Simulation> create(const Config& config);
 
-  // Steps until time() == t exactly (the last step is clipped). Throws SimulationError.
+  // Steps until time() == t exactly (the last step is clipped). Throws SimulationError. Returns
+  // early, with time() < t, once the stop flag (if set) reads true before a step.
   virtual void advance_to(double t, FrameStats& stats) = 0;
+  void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
   virtual double time() const = 0;
   virtual Snapshot snapshot() const = 0;
   virtual FrameStats current_stats() const = 0;  // stats of the current state, steps = 0
@@ -116,6 +119,9 @@ class Simulation {
   // Full solver state, so that a resumed run gives the same bytes as an uninterrupted one.
   virtual void save_state(std::ostream& out) const = 0;
   virtual void load_state(std::istream& in) = 0;  // throws std::runtime_error on a bad stream
+
+ protected:
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 // Particle count the config will create (fluid, boundary), without allocating anything.

@@ -1512,6 +1512,7 @@ void Solver<D>::advance_to(double t, FrameStats& stats) {
   neighbor_seconds_ = 0.0;
   double min_dt = std::numeric_limits<double>::infinity(), max_dt = 0.0;
   while (time_ < t) {
+    if (stop_ && stop_->load(std::memory_order_relaxed)) break;  // time() < t tells the caller
     const StepLimits lim = step_limits();
     const double limit = lim.min();
     double dt = limit;
