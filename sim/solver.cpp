@@ -1686,6 +1686,10 @@ void Solver<D>::save_state(std::ostream& out) const {
   if (!out) throw std::runtime_error("save_state: write failed");
 }
 
+namespace {
+constexpr double kMaxLoadedSpeed = 100.0;  // in units of the speed of sound
+}  // namespace
+
 template <int D>
 void Solver<D>::load_state(std::istream& in) {
   char magic[sizeof(kMagic)];
@@ -1732,6 +1736,17 @@ void Solver<D>::load_state(std::istream& in) {
   finite(p, "pressure");
   finite(pr, "pressure / density^2");
   finite(drho, "density rate");
+  // Inside the neighbour grid (the tank grown by the support: the solver puts particles back
+  // into the tank) and slower than 100 c (the time step falls with the speed).
+  const Vec lo = tank_lo_.array() - 2.0 * h_, hi = tank_hi_.array() + 2.0 * h_;
+  for (std::size_t i = 0; i < n; ++i) {
+    if ((x[i].array() < lo.array()).any() || (x[i].array() > hi.array()).any())
+      throw std::runtime_error("load_state: position of particle slot " + std::to_string(i) +
+                               " lies outside the tank");
+    if (v[i].norm() > kMaxLoadedSpeed * c_)
+      throw std::runtime_error("load_state: velocity of particle slot " + std::to_string(i) +
+                               " is faster than 100 times the speed of sound");
+  }
   for (std::size_t i = 0; i < n; ++i)
     if (!(rho[i] > 0.0 && rho[i] < kDensityLimit * rho0_))
       throw std::runtime_error("load_state: density of particle slot " + std::to_string(i) +
