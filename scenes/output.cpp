@@ -3,12 +3,14 @@
 #include <array>
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 
+#include "scenes/input_file.h"
 #include "scenes/version.h"
 
 namespace wcsph::scenes {
@@ -79,23 +81,49 @@ void write_particles_ply(const fs::path& path, const sim::Snapshot& s) {
   });
 }
 
+namespace {
+// Limits of a particle file's header: far above what the writer produces (13 short lines).
+constexpr std::size_t kMaxHeaderLine = 256;
+constexpr int kMaxHeaderLines = 64;
+constexpr std::uintmax_t kMaxParticleFileBytes = std::uintmax_t{1} << 40;
+constexpr std::size_t kBytesPerParticle = kParticleProperties.size() * sizeof(float);
+}  // namespace
+
 sim::Snapshot read_particles_ply(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path.string() + ": cannot open the particle file (missing?)");
   auto bad = [&](const std::string& what) -> IoError {
     return IoError(path.string() + ": not a wcsph particle PLY: " + what);
   };
+  std::uintmax_t size = 0;
+  if (const auto problem = input_file_problem(path, kMaxParticleFileBytes, size))
+    throw IoError(path.string() + ": the particle file " + *problem);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path.string() + ": cannot open the particle file (unreadable)");
+  // Bounded lines: a header without newlines is refused, never read whole.
+  std::array<char, kMaxHeaderLine> buffer{};
+  int lines = 0;
+  auto next_line = [&](std::string& line) {
+    if (++lines > kMaxHeaderLines)
+      throw bad("header longer than " + std::to_string(kMaxHeaderLines) + " lines");
+    in.getline(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    if (in.fail() && !in.eof() && in.gcount() == static_cast<std::streamsize>(buffer.size()) - 1)
+      throw bad("header line longer than " + std::to_string(kMaxHeaderLine) + " bytes");
+    if (!in) return false;
+    line.assign(buffer.data());
+    return true;
+  };
   std::string line;
-  std::getline(in, line);
-  if (line != "ply") throw bad("no 'ply' magic");
-  std::getline(in, line);
-  if (line != "format binary_little_endian 1.0") throw bad("expected binary_little_endian 1.0");
+  if (!next_line(line) || line != "ply") throw bad("no 'ply' magic");
+  if (!next_line(line) || line != "format binary_little_endian 1.0")
+    throw bad("expected binary_little_endian 1.0");
   sim::Snapshot s;
   size_t count = 0;
   size_t property = 0;
-  bool have_count = false;
-  while (std::getline(in, line)) {
-    if (line == "end_header") break;
+  bool have_count = false, have_end = false;
+  while (next_line(line)) {
+    if (line == "end_header") {
+      have_end = true;
+      break;
+    }
     std::istringstream words(line);
     std::string word;
     words >> word;
@@ -106,8 +134,7 @@ sim::Snapshot read_particles_ply(const fs::path& path) {
     } else if (word == "element") {
       std::string name;
       words >> name >> count;
-      if (name != "vertex" || !words) throw bad("expected 'element vertex N'");
-      if (count > (size_t{1} << 32)) throw bad("implausible particle count");
+      if (name != "vertex" || !words || have_count) throw bad("expected one 'element vertex N'");
       have_count = true;
     } else if (word == "property") {
       std::string type, name;
@@ -120,8 +147,17 @@ sim::Snapshot read_particles_ply(const fs::path& path) {
       throw bad("unexpected header line '" + line + "'");
     }
   }
-  if (!have_count || property != kParticleProperties.size()) throw bad("incomplete header");
-  std::vector<float> data(count * 8);
+  if (!have_end || !have_count || property != kParticleProperties.size())
+    throw bad("incomplete header");
+  if (!std::isfinite(s.time)) throw bad("comment time: not a finite time");
+  // The count must fit in what follows the header before anything is allocated for it.
+  const auto header = static_cast<std::uintmax_t>(in.tellg());
+  const std::uintmax_t data_bytes = size - std::min(size, header);
+  if (count > data_bytes / kBytesPerParticle)
+    throw bad("element vertex " + std::to_string(count) + ": the file holds " +
+              std::to_string(data_bytes) + " data bytes, room for " +
+              std::to_string(data_bytes / kBytesPerParticle) + " particles");
+  std::vector<float> data(count * kParticleProperties.size());
   in.read(reinterpret_cast<char*>(data.data()),
           static_cast<std::streamsize>(data.size() * sizeof(float)));
   if (static_cast<size_t>(in.gcount()) != data.size() * sizeof(float))
@@ -131,7 +167,13 @@ sim::Snapshot read_particles_ply(const fs::path& path) {
                                              &s.vy, &s.vz, &s.density, &s.pressure};
   for (auto* c : cols) c->resize(count);
   for (size_t i = 0; i < count; ++i)
-    for (size_t c = 0; c < 8; ++c) (*cols[c])[i] = data[i * 8 + c];
+    for (size_t c = 0; c < 8; ++c) {
+      const float v = data[i * 8 + c];
+      if (!std::isfinite(v))
+        throw bad("property " + std::string(kParticleProperties[c]) + " of vertex " +
+                  std::to_string(i) + " is not finite");
+      (*cols[c])[i] = v;
+    }
   return s;
 }
 
