@@ -1,5 +1,6 @@
 #include "scenes/scene.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,11 +12,18 @@
 #include <optional>
 #include <sstream>
 
+#include "scenes/input_file.h"
+
 namespace wcsph::scenes {
 
 using nlohmann::json;
 
 namespace {
+
+// Limits of a scene document: far above any real scene (a few levels, a few kB).
+constexpr int kMaxDepth = 64;
+constexpr std::uintmax_t kMaxSceneBytes = 16u << 20;
+constexpr std::size_t kMaxBoxes = 256;  // fluid blocks, obstacles: each is a pass over the lattice
 
 std::string describe(const json& v) {
   std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
@@ -235,7 +243,9 @@ std::vector<sim::Box> read_boxes(Section& parent, const std::string& key, int di
   if (!arr.is_array())
     parent.fail(key, "expected an array of {\"min\", \"max\"} boxes, got " + describe(arr));
   if (required && arr.empty()) parent.fail(key, "expected at least one box, got none");
-  if (arr.size() > 10000) parent.fail(key, "expected at most 10000 boxes");
+  if (arr.size() > kMaxBoxes)
+    parent.fail(key, "expected at most " + std::to_string(kMaxBoxes) + " boxes, got " +
+                         std::to_string(arr.size()));
   for (size_t i = 0; i < arr.size(); ++i)
     boxes.push_back(
         read_box(parent, parent.key_path(key) + "." + std::to_string(i), arr[i], dim, file));
@@ -329,12 +339,17 @@ const std::vector<std::pair<std::string, render::Renderer>> kRenderer = {
     {"splat", render::Renderer::kSplat},
     {"none", render::Renderer::kNone}};
 
-// Bytes of memory this machine has (physical), for refusing scenes that cannot fit.
+// Bytes of memory this process may use (physical memory, or the address-space limit RLIMIT_AS
+// when that is lower), for refusing scenes that cannot fit.
 double physical_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long page = sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page <= 0) return 16e9;
-  return static_cast<double>(pages) * static_cast<double>(page);
+  double bytes =
+      pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 16e9;
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+    bytes = std::min(bytes, static_cast<double>(limit.rlim_cur));
+  return bytes;
 }
 
 std::string human_bytes(double b) {
@@ -348,6 +363,38 @@ std::string human_bytes(double b) {
   o.precision(3);
   o << b << " " << units[u];
   return o.str();
+}
+
+// Parses untrusted JSON text with nesting at most kMaxDepth, refused while parsing (before a deeper
+// document exists), so that nothing recursing over the document (dump, the loader, messages) meets
+// an unbounded depth. The parser's callback also tracks the key being read, so that a number too
+// large for a double (1e400 is valid JSON) is reported at its key path. `where` names the file or
+// --set in messages.
+json parse_document(const std::string& text, const std::string& where) {
+  std::vector<std::string> keys;
+  auto track = [&](int level, json::parse_event_t event, json& parsed) {
+    if (level > kMaxDepth)
+      throw SceneError(where + ": nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    if (event == json::parse_event_t::key) {
+      keys.resize(static_cast<size_t>(std::max(level, 1)));
+      keys.back() = parsed.get<std::string>();
+    }
+    return true;
+  };
+  try {
+    return json::parse(text, track);
+  } catch (const json::out_of_range&) {
+    std::string key;
+    for (const auto& k : keys) key += (key.empty() ? "" : ".") + k;
+    throw SceneError(where + ": " + (key.empty() ? "(top level)" : key) +
+                     ": a number is out of the range of a double");
+  } catch (const json::parse_error& e) {
+    // nlohmann's message carries the byte offset and what was expected.
+    std::string what = e.what();
+    const auto pos = what.find("parse error");
+    throw SceneError(where +
+                     ": not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  }
 }
 
 }  // namespace
@@ -550,7 +597,11 @@ Scene parse_scene(const json& document, const std::string& file, const std::stri
     area = dim == 2 ? 2.0 * e.y() + e.x() : e.x() * e.z() + 2.0 * e.y() * (e.x() + e.z());
     const double budget = 0.8 * physical_memory_bytes();
     double bytes = fluid * 400.0 + area * 100.0;  // rough; refined by the solver below
-    if (fluid < 1e9 && area < 1e9) bytes = static_cast<double>(sim::estimate(c).bytes);
+    if (fluid < 1e9 && area < 1e9) {
+      const sim::ParticleEstimate est = sim::estimate(c);  // overlapping blocks counted once
+      bytes = static_cast<double>(est.bytes);
+      fluid = static_cast<double>(est.fluid);
+    }
     if (fluid > 2e9 || bytes > budget)
       top.fail("particle_spacing", "the scene would create about " + fmt(std::round(fluid)) +
                                        " fluid particles needing about " + human_bytes(bytes) +
@@ -628,9 +679,21 @@ void apply_override(json& document, const std::string& assignment) {
     throw SceneError("--set " + assignment + ": expected key.path=value");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  // The value goes below the path's keys: together they stay within kMaxDepth (see
+  // parse_document).
+  const int keys = static_cast<int>(std::count(path.begin(), path.end(), '.')) + 1;
+  if (keys > kMaxDepth)
+    throw SceneError("--set " + path.substr(0, 60) + "...: more than " + std::to_string(kMaxDepth) +
+                     " keys");
+  auto depth_guard = [&](int level, json::parse_event_t, json&) {
+    if (level + keys > kMaxDepth)
+      throw SceneError("--set " + path + ": the value is nested deeper than " +
+                       std::to_string(kMaxDepth) + " levels");
+    return true;
+  };
   json value;
   try {
-    value = json::parse(text);
+    value = json::parse(text, depth_guard);
   } catch (const json::out_of_range&) {
     throw SceneError("--set " + path + "=" + text + ": " + path +
                      ": the number is out of the range of a double");
@@ -683,35 +746,12 @@ void apply_override(json& document, const std::string& assignment) {
 }
 
 json read_scene_document(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path.string() + ": cannot open the scene file (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (text.str().size() > (64u << 20)) throw SceneError(path.string() + ": larger than 64 MB");
-  // The parser's callback tracks the key being read, so that a number too large for a double
-  // (1e400 is valid JSON) is reported at its key path.
-  std::vector<std::string> keys;
-  auto track = [&](int depth, json::parse_event_t event, json& parsed) {
-    if (event == json::parse_event_t::key) {
-      keys.resize(static_cast<size_t>(std::max(depth, 1)));
-      keys.back() = parsed.get<std::string>();
-    }
-    return true;
-  };
-  try {
-    return json::parse(text.str(), track);
-  } catch (const json::out_of_range&) {
-    std::string where;
-    for (const auto& k : keys) where += (where.empty() ? "" : ".") + k;
-    throw SceneError(path.string() + ": " + (where.empty() ? "(top level)" : where) +
-                     ": a number is out of the range of a double");
-  } catch (const json::parse_error& e) {
-    // nlohmann's message carries the byte offset and what was expected.
-    std::string what = e.what();
-    const auto pos = what.find("parse error");
-    throw SceneError(path.string() +
-                     ": not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
-  }
+  std::uintmax_t size = 0;
+  if (const auto problem = input_file_problem(path, kMaxSceneBytes, size))
+    throw SceneError(path.string() + ": " + *problem);
+  const auto text = read_input_file(path, size);
+  if (!text) throw SceneError(path.string() + ": cannot open the scene file (unreadable)");
+  return parse_document(*text, path.string());
 }
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
