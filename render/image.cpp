@@ -1,6 +1,7 @@
 #include "render/image.h"
 
 #include <png.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace wcsph::render {
 
@@ -111,7 +113,62 @@ void write_png(const std::string& path, const Image8& image) {
   }
 }
 
+namespace {
+// Limits of a PNG to read: the renderer's largest frame is 8192 x 8192; deflate expands a byte
+// to at most 1032 (RFC 1951: a 258-byte match in about 2 bits), so a header claiming more raw
+// bytes than that times the file's size describes data the file cannot hold.
+constexpr png_uint_32 kMaxPngSide = 65536;
+constexpr double kMaxPngPixels = 1 << 28;
+constexpr double kMaxDeflateRatio = 1032.0;
+
+// The header, with libpng's transformations to 8-bit RGB for every legal PNG (palette, grey,
+// alpha, 1-16 bits, Adam7); false after a libpng error (message set by png_error_fn).
+bool read_png_header(png_structp png, png_infop info, FILE* file, double file_bytes,
+                     png_uint_32& width, png_uint_32& height) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  png_init_io(png, file);
+  png_set_sig_bytes(png, 8);
+  png_set_user_limits(png, kMaxPngSide, kMaxPngSide);
+  png_read_info(png, info);
+  const png_uint_32 w = png_get_image_width(png, info);
+  const png_uint_32 h = png_get_image_height(png, info);
+  if (w == 0 || h == 0 || static_cast<double>(w) * h > kMaxPngPixels)
+    png_error(png, "unsupported image size");
+  const double raw = (static_cast<double>(png_get_rowbytes(png, info)) + 1.0) * h;
+  if (raw > kMaxDeflateRatio * file_bytes)
+    png_error(png, "the header claims more pixel data than the file can hold");
+  png_set_expand(png);
+#ifdef PNG_READ_SCALE_16_TO_8_SUPPORTED
+  png_set_scale_16(png);
+#else
+  png_set_strip_16(png);
+#endif
+  png_set_strip_alpha(png);
+  png_set_gray_to_rgb(png);
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  if (png_get_rowbytes(png, info) != static_cast<size_t>(w) * 3)
+    png_error(png, "unexpected pixel layout");
+  width = w;
+  height = h;
+  return true;
+}
+
+bool read_png_pixels(png_structp png, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  png_read_image(png, rows);
+  png_read_end(png, nullptr);
+  return true;
+}
+}  // namespace
+
 Image8 read_png(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    png_fail(path, std::string("cannot open: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) png_fail(path, "is a folder, not a PNG file");
+  if (!S_ISREG(st.st_mode))
+    png_fail(path, "is not a regular file (a FIFO or device is never read)");
   File file(std::fopen(path.c_str(), "rb"));
   if (!file) png_fail(path, std::string("cannot open: ") + std::strerror(errno));
   unsigned char sig[8];
@@ -125,26 +182,16 @@ Image8 read_png(const std::string& path) {
     png_destroy_read_struct(&png, nullptr, nullptr);
     png_fail(path, "libpng could not start");
   }
+  // Everything with a destructor lives outside the setjmp scopes (longjmp skips destructors).
+  png_uint_32 w = 0, h = 0;
   Image8 out;
-  volatile bool ok = false;
-  if (setjmp(png_jmpbuf(png)) == 0) {
-    png_init_io(png, file.get());
-    png_set_sig_bytes(png, 8);
-    png_read_info(png, info);
-    const png_uint_32 w = png_get_image_width(png, info);
-    const png_uint_32 h = png_get_image_height(png, info);
-    if (w == 0 || h == 0 || w > 65536 || h > 65536) png_error(png, "unsupported image size");
-    png_set_expand(png);
-    png_set_strip_16(png);
-    png_set_strip_alpha(png);
-    png_set_gray_to_rgb(png);
-    png_read_update_info(png, info);
-    if (png_get_rowbytes(png, info) != static_cast<size_t>(w) * 3)
-      png_error(png, "unexpected pixel layout");
+  std::vector<png_bytep> rows;
+  bool ok = read_png_header(png, info, file.get(), static_cast<double>(st.st_size), w, h);
+  if (ok) {
     out = Image8(static_cast<int>(w), static_cast<int>(h));
-    for (png_uint_32 y = 0; y < h; ++y) png_read_row(png, out.at(0, static_cast<int>(y)), nullptr);
-    png_read_end(png, nullptr);
-    ok = true;
+    rows.resize(h);
+    for (png_uint_32 y = 0; y < h; ++y) rows[y] = out.at(0, static_cast<int>(y));
+    ok = read_png_pixels(png, rows.data());
   }
   png_destroy_read_struct(&png, &info, nullptr);
   if (!ok) png_fail(path, "corrupt PNG: " + message);

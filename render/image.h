@@ -43,8 +43,10 @@ Image8 tone_map(const ImageF& image, float exposure = 1.0f);
 // interrupted write never leaves a truncated file. Throws std::runtime_error naming the path.
 void write_png(const std::string& path, const Image8& image);
 
-// Reads an 8- or 16-bit PNG (gray, RGB, with or without alpha) into 8-bit RGB. Throws
-// std::runtime_error naming the path on a missing, truncated or non-PNG file.
+// Reads any legal PNG (palette, grey, RGB, with or without alpha, 1 to 16 bits, interlaced or
+// not) into 8-bit RGB; alpha is dropped. Throws std::runtime_error naming the path on a missing,
+// truncated, corrupt or non-PNG file, and on one whose header claims more pixels than the file
+// can hold or than 2^28.
 Image8 read_png(const std::string& path);
 
 }  // namespace wcsph::render
