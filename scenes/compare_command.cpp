@@ -128,6 +128,20 @@ int run_compare(const CompareArgs& args, std::ostream& out, std::ostream& err) {
                           " there",
                       out, err);
   }
+  // The diff image may not overwrite an input: the same file under another name (a link, "./",
+  // "a/../") counts, so compare files, not strings.
+  if (!args.diff_path.empty()) {
+    std::vector<std::string> inputs = paths;
+    inputs.push_back(args.candidate);
+    for (const std::string& input : inputs) {
+      std::error_code ec;
+      if (std::filesystem::equivalent(args.diff_path, input, ec))
+        return fail_input(args,
+                          "--diff " + args.diff_path + ": is the input " + input +
+                              "; name a new file for the difference image",
+                          out, err);
+    }
+  }
   Image8 candidate;
   std::vector<Image8> references;
   try {

@@ -79,6 +79,35 @@ void on_signal(int) {
   request_stop();
 }
 
+// run, simulate and render: loads the scene (with overrides) and runs the stage. `subject`
+// becomes the scene's path, for messages about anything that escapes.
+int run_scene_command(const SceneArgs& a, Stage stage, int argc, char** argv,
+                      std::string& subject) {
+  RunOptions options;
+  options.stage = stage;
+  options.out_dir = a.out;
+  options.threads =
+      a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency());
+  options.quiet = a.quiet;
+  options.resume = a.resume;
+  options.fallback_splat = a.fallback == "splat";
+  for (int i = 0; i < argc; ++i) options.command_line += (i ? " " : "") + std::string(argv[i]);
+
+  std::unique_ptr<tbb::global_control> threads;
+  if (a.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<size_t>(a.threads));
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit becomes a write error, not a kill
+
+  parse_frames(a.frames, options.frame_begin, options.frame_end);
+  subject = a.scene.empty() ? kDefaultSceneName : a.scene;
+  const Scene scene =
+      a.scene.empty() ? load_default_scene(a.overrides) : load_scene(a.scene, a.overrides);
+  return run(scene, options, std::cerr);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,37 +161,29 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  if (compare_cmd->parsed()) return run_compare(compare_args, std::cout, std::cerr);
-  if (study_cmd->parsed()) return run_study(study_args, std::cerr);
-
-  SceneArgs& a = run_cmd->parsed() ? run_args : sim_cmd->parsed() ? sim_args : render_args;
-  RunOptions options;
-  options.stage = run_cmd->parsed()   ? Stage::kRun
-                  : sim_cmd->parsed() ? Stage::kSimulate
-                                      : Stage::kRender;
-  options.out_dir = a.out;
-  options.threads =
-      a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency());
-  options.quiet = a.quiet;
-  options.resume = a.resume;
-  options.fallback_splat = a.fallback == "splat";
-  for (int i = 0; i < argc; ++i) options.command_line += (i ? " " : "") + std::string(argv[i]);
-
-  std::unique_ptr<tbb::global_control> threads;
-  if (a.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    static_cast<size_t>(a.threads));
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit becomes a write error, not a kill
-
+  // Whatever escapes a command is reported, naming what it was about, never `terminate called`.
+  std::string subject = "wcsph";
   try {
-    parse_frames(a.frames, options.frame_begin, options.frame_end);
-    const Scene scene =
-        a.scene.empty() ? load_default_scene(a.overrides) : load_scene(a.scene, a.overrides);
-    return run(scene, options, std::cerr);
+    if (compare_cmd->parsed()) {
+      subject = compare_args.candidate;
+      return run_compare(compare_args, std::cout, std::cerr);
+    }
+    if (study_cmd->parsed()) return run_study(study_args, std::cerr);
+    return run_scene_command(run_cmd->parsed()   ? run_args
+                             : sim_cmd->parsed() ? sim_args
+                                                 : render_args,
+                             run_cmd->parsed()   ? Stage::kRun
+                             : sim_cmd->parsed() ? Stage::kSimulate
+                                                 : Stage::kRender,
+                             argc, argv, subject);
   } catch (const SceneError& e) {
     std::cerr << "wcsph: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "wcsph: " << subject << ": out of memory\n";
+    return kExitFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "wcsph: " << subject << ": " << e.what() << "\n";
+    return kExitFailed;
   }
 }

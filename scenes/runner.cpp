@@ -19,6 +19,8 @@
 #include "render/embree_renderer.h"
 #include "render/image.h"
 #include "render/splat_renderer.h"
+#include "scenes/budget.h"
+#include "scenes/checkpoint.h"
 #include "scenes/output.h"
 #include "scenes/version.h"
 #include "surface/reconstruct.h"
@@ -29,38 +31,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
+// Set by SIGINT/SIGTERM (a lock-free atomic is safe to store from a signal handler); the solver
+// polls it before every step.
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-constexpr char kCheckpointMagic[8] = {'W', 'C', 'S', 'P', 'H', 'C', 'K', '1'};
-
-void write_string(std::ostream& out, const std::string& s) {
-  const std::uint64_t n = s.size();
-  out.write(reinterpret_cast<const char*>(&n), sizeof(n));
-  out.write(s.data(), static_cast<std::streamsize>(n));
-}
-
-std::string read_string(std::istream& in, const fs::path& path) {
-  std::uint64_t n = 0;
-  in.read(reinterpret_cast<char*>(&n), sizeof(n));
-  if (!in || n > (std::uint64_t{1} << 32))
-    throw IoError(path.string() + ": damaged checkpoint (bad length)");
-  std::string s(n, '\0');
-  in.read(s.data(), static_cast<std::streamsize>(n));
-  if (!in) throw IoError(path.string() + ": damaged checkpoint (truncated)");
-  return s;
-}
-
-// The scene as the checkpoint must match it: everything that changes the bytes of the result.
-std::string scene_identity(const Scene& scene) {
-  nlohmann::json j = to_json(scene);
-  j["output"].erase("movie");
-  j["output"].erase("checkpoint_every");
-  return j.dump();
 }
 
 // The executable `name` on PATH, or nothing.
@@ -120,11 +98,14 @@ class FrameLoop {
   int execute();
 
  private:
+  void check_render_inputs(int begin, int end) const;
   void prepare_folders();
   void start_renderer();
   void draw(int frame, const sim::Snapshot& snapshot, StatsRow& row);
-  void write_checkpoint(int next_frame, const sim::Simulation& simulation);
-  int load_checkpoint(sim::Simulation& simulation);
+  int render_frames();
+  int simulate_frames(sim::Simulation& simulation, int first);
+  void remember_state(int next_frame, const sim::Simulation& simulation);
+  void write_checkpoint();
   void write_stats();
   void write_run_json();
   void progress(int frame, const StatsRow& row, bool last);
@@ -144,6 +125,8 @@ class FrameLoop {
   double total_sim_ = 0, total_surface_ = 0, total_render_ = 0, total_write_ = 0;
   double particle_steps_ = 0;
   int frames_done_ = 0;
+  std::string identity_;    // scene_identity(scene_)
+  std::string checkpoint_;  // the checkpoint of the last frame done, written on demand
 };
 
 void FrameLoop::prepare_folders() {
@@ -163,8 +146,6 @@ void FrameLoop::prepare_folders() {
   const bool draw_stage = options_.stage != Stage::kSimulate;
   std::vector<fs::path> folders;
   if (sim_stage && scene_.output.particles) folders.push_back(out_ / "particles");
-  if (options_.stage == Stage::kSimulate && !scene_.output.particles)
-    throw SceneError(scene_.source + ": output.particles: 'wcsph simulate' needs it true");
   if (draw_stage && scene_.render.renderer != render::Renderer::kNone)
     folders.push_back(out_ / "frames");
   if (draw_stage && scene_.output.meshes && scene_.surface.method != surface::Method::kNone)
@@ -250,62 +231,48 @@ void FrameLoop::write_run_json() {
   j["run"] = {{"version", version()},
               {"threads", options_.threads},
               {"source", scene_.source},
-              {"command", options_.command_line}};
-  write_atomic(out_ / "run.json", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+              {"command", options_.command_line},
+              {"simulation_hash", simulation_hash(scene_)}};
+  // Paths and arguments are bytes on Linux, not always UTF-8: replace what JSON cannot hold.
+  const std::string text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  write_atomic(out_ / "run.json", [&](std::ostream& out) { out << text << "\n"; });
 }
 
-void FrameLoop::write_checkpoint(int next_frame, const sim::Simulation& simulation) {
-  write_atomic(out_ / "checkpoint.bin", [&](std::ostream& out) {
-    out.write(kCheckpointMagic, sizeof(kCheckpointMagic));
-    write_string(out, scene_identity(scene_));
-    const std::int32_t next = next_frame;
-    out.write(reinterpret_cast<const char*>(&next), sizeof(next));
-    std::ostringstream rows;
-    for (const auto& r : rows_) rows << stats_line(r) << "\n";
-    write_string(out, rows.str());
-    simulation.save_state(out);
-  });
+void FrameLoop::remember_state(int next_frame, const sim::Simulation& simulation) {
+  checkpoint_ = checkpoint_bytes(identity_, next_frame, rows_, simulation);
 }
 
-int FrameLoop::load_checkpoint(sim::Simulation& simulation) {
-  const fs::path path = out_ / "checkpoint.bin";
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw SceneError("--resume: no checkpoint at " + path.string() +
-                     " (start the run without --resume)");
-  char magic[8];
-  in.read(magic, sizeof(magic));
-  if (!in || std::memcmp(magic, kCheckpointMagic, sizeof(magic)) != 0)
-    throw IoError(path.string() + ": not a wcsph checkpoint");
-  if (read_string(in, path) != scene_identity(scene_))
-    throw SceneError("--resume: " + path.string() +
-                     " was written for a different scene or different settings");
-  std::int32_t next = 0;
-  in.read(reinterpret_cast<char*>(&next), sizeof(next));
-  if (!in || next < 1) throw IoError(path.string() + ": damaged checkpoint (frame)");
-  std::istringstream rows(read_string(in, path));
-  std::string line;
-  rows_.clear();
-  while (std::getline(rows, line)) {
-    // Keep the recorded rows as they were: parse the leading fields back.
-    StatsRow r;
-    std::istringstream f(line);
-    char comma;
-    f >> r.frame >> comma >> r.time >> comma >> r.sim.steps >> comma >> r.sim.min_dt >> comma >>
-        r.sim.max_dt >> comma >> r.sim.particles >> comma >> r.sim.max_speed >> comma >>
-        r.sim.mean_density_error >> comma >> r.sim.max_density_error >> comma >>
-        r.sim.kinetic_energy >> comma >> r.sim.potential_energy >> comma >> r.sim.clamped >>
-        comma >> r.sim.sim_seconds >> comma >> r.sim.neighbor_seconds >> comma >>
-        r.surface_seconds >> comma >> r.render_seconds >> comma >> r.triangles;
-    if (!f) throw IoError(path.string() + ": damaged checkpoint (stats)");
-    rows_.push_back(r);
-  }
+void FrameLoop::write_checkpoint() {
+  write_atomic(out_ / "checkpoint.bin", [&](std::ostream& out) { out << checkpoint_; });
+}
+
+// Bad input of the render stage, found before anything is written: the frame range, the particle
+// files, and that they were made by this scene's simulation settings.
+void FrameLoop::check_render_inputs(int begin, int end) const {
+  const int total = scene_.frame_count();
+  if (begin < 0 || end >= total || begin > end)
+    throw SceneError("--frames " + std::to_string(begin) + ":" + std::to_string(end) +
+                     ": the scene has frames 0:" + std::to_string(total - 1));
+  for (int f = begin; f <= end; ++f)
+    if (!fs::exists(out_ / "particles" / frame_name(f, "ply")))
+      throw SceneError("--frames: " + (out_ / "particles" / frame_name(f, "ply")).string() +
+                       " is missing (run 'wcsph simulate' first)");
+  const fs::path run_json = out_ / "run.json";
+  std::string recorded;
   try {
-    simulation.load_state(in);
-  } catch (const std::exception& e) {
-    throw IoError(path.string() + ": damaged checkpoint: " + e.what());
+    const nlohmann::json j = read_scene_document(run_json);
+    if (j.contains("run") && j["run"].is_object() && j["run"].contains("simulation_hash") &&
+        j["run"]["simulation_hash"].is_string())
+      recorded = j["run"]["simulation_hash"].get<std::string>();
+  } catch (const SceneError& e) {
+    throw SceneError(std::string(e.what()) +
+                     " (the record of the simulation; run 'wcsph simulate' first)");
   }
-  return next;
+  if (recorded != simulation_hash(scene_))
+    throw SceneError(run_json.string() + ": run.simulation_hash: the particles in " +
+                     out_.string() + " were made by a scene with other simulation settings than " +
+                     scene_.source +
+                     " (simulate this scene first, or render the scene that made them)");
 }
 
 void FrameLoop::progress(int frame, const StatsRow& row, bool last) {
@@ -362,9 +329,109 @@ void FrameLoop::make_movie() {
   if (!options_.quiet) log_ << "movie: " << movie.string() << "\n";
 }
 
+// Particles of a saved frame, checked against the scene before they reach the surface and the
+// renderer: the count the scene makes, and every position inside the tank (with the margin of
+// one particle spacing the solver's putting back allows).
+sim::Snapshot read_scene_particles(const fs::path& path, const Scene& scene, std::size_t count) {
+  sim::Snapshot s = read_particles_ply(path);
+  if (s.size() != count)
+    throw IoError(path.string() + ": element vertex " + std::to_string(s.size()) +
+                  ": the scene makes " + std::to_string(count) + " particles");
+  const sim::Box& tank = scene.sim.tank;
+  const double margin = scene.sim.spacing;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double p[3] = {s.x[i], s.y[i], s.z[i]};
+    for (int d = 0; d < scene.sim.dimension; ++d)
+      if (p[d] < tank.min[d] - margin || p[d] > tank.max[d] + margin)
+        throw IoError(path.string() + ": vertex " + std::to_string(i) +
+                      " lies outside the scene's tank");
+  }
+  return s;
+}
+
+int FrameLoop::render_frames() {
+  const int begin = options_.frame_begin;
+  const int end = options_.frame_end < 0 ? scene_.frame_count() - 1 : options_.frame_end;
+  const std::size_t count = sim::estimate(scene_.sim).fluid;
+  start_renderer();
+  for (int f = begin; f <= end; ++f) {
+    const sim::Snapshot s =
+        read_scene_particles(out_ / "particles" / frame_name(f, "ply"), scene_, count);
+    StatsRow row;
+    row.frame = f;
+    row.time = s.time;
+    draw(f, s, row);
+    total_surface_ += row.surface_seconds;
+    total_render_ += row.render_seconds;
+    ++frames_done_;
+    progress(f, row, f == end);
+    if (g_stop) {
+      log_ << "wcsph: stopped after frame " << f << "\n";
+      return kExitInterrupted;
+    }
+  }
+  return kExitOk;
+}
+
+int FrameLoop::simulate_frames(sim::Simulation& simulation, int first) {
+  const int total = scene_.frame_count();
+  simulation.set_stop_flag(&g_stop);
+  if (first > 0) remember_state(first, simulation);
+  for (int frame = first; frame < total; ++frame) {
+    StatsRow row;
+    row.frame = frame;
+    if (frame == 0) {
+      row.sim = simulation.current_stats();
+    } else {
+      simulation.advance_to(scene_.frame_time(frame), row.sim);
+      if (simulation.time() < scene_.frame_time(frame)) {
+        // Stopped between two steps: the last frame done is on disk; its state goes there too.
+        if (live_) log_ << "\n";
+        if (!checkpoint_.empty()) write_checkpoint();
+        log_ << "wcsph: interrupted during frame " << frame << "; "
+             << (checkpoint_.empty() ? std::string("nothing to resume from")
+                                     : "checkpoint written after frame " +
+                                           std::to_string(frame - 1) + "; continue with --resume")
+             << "\n";
+        return kExitInterrupted;
+      }
+    }
+    row.time = simulation.time();
+    particle_steps_ +=
+        static_cast<double>(row.sim.steps) * static_cast<double>(simulation.fluid_count());
+    const sim::Snapshot snapshot = simulation.snapshot();
+    const auto tw = Clock::now();
+    if (scene_.output.particles)
+      write_particles_ply(out_ / "particles" / frame_name(frame, "ply"), snapshot);
+    total_write_ += seconds_since(tw);
+    if (options_.stage == Stage::kRun) draw(frame, snapshot, row);
+    total_sim_ += row.sim.sim_seconds;
+    total_surface_ += row.surface_seconds;
+    total_render_ += row.render_seconds;
+    rows_.push_back(row);
+    write_stats();
+    ++frames_done_;
+    progress(frame, row, frame == total - 1);
+    const bool stopping = g_stop;
+    const int every = scene_.output.checkpoint_every;
+    if (frame + 1 < total) {
+      remember_state(frame + 1, simulation);
+      if (stopping || (every > 0 && (frame + 1) % every == 0)) write_checkpoint();
+    }
+    if (stopping) {
+      if (live_) log_ << "\n";
+      log_ << "wcsph: interrupted; checkpoint written after frame " << frame
+           << "; continue with --resume\n";
+      return kExitInterrupted;
+    }
+  }
+  return kExitOk;
+}
+
 int FrameLoop::execute() {
   const int total = scene_.frame_count();
-  // A scene the solver refuses is bad input: refuse it before any folder is made.
+  // Bad input is refused before any folder is made: a scene the solver refuses, a frame that
+  // would take too long, a render stage without matching particles, a missing checkpoint.
   std::unique_ptr<sim::Simulation> simulation;
   if (options_.stage != Stage::kRender) {
     try {
@@ -373,41 +440,22 @@ int FrameLoop::execute() {
       throw SceneError(scene_.source + ": " + e.what());
     }
   }
-  prepare_folders();
-
+  if (options_.stage == Stage::kSimulate && !scene_.output.particles)
+    throw SceneError(scene_.source + ": output.particles: 'wcsph simulate' needs it true");
+  if (options_.stage != Stage::kSimulate)
+    check_frame_budget(scene_,
+                       simulation ? simulation->fluid_count() : sim::estimate(scene_.sim).fluid);
+  identity_ = scene_identity(scene_);
   if (options_.stage == Stage::kRender) {
-    const int begin = options_.frame_begin;
-    const int end = options_.frame_end < 0 ? total - 1 : options_.frame_end;
-    if (begin < 0 || end >= total || begin > end)
-      throw SceneError("--frames " + std::to_string(begin) + ":" + std::to_string(end) +
-                       ": the scene has frames 0:" + std::to_string(total - 1));
-    // Every particle file must be there before the first frame is drawn.
-    for (int f = begin; f <= end; ++f)
-      if (!fs::exists(out_ / "particles" / frame_name(f, "ply")))
-        throw SceneError("--frames: " + (out_ / "particles" / frame_name(f, "ply")).string() +
-                         " is missing (run 'wcsph simulate' first)");
-    start_renderer();
-    for (int f = begin; f <= end; ++f) {
-      const sim::Snapshot s = read_particles_ply(out_ / "particles" / frame_name(f, "ply"));
-      StatsRow row;
-      row.frame = f;
-      row.time = s.time;
-      draw(f, s, row);
-      total_surface_ += row.surface_seconds;
-      total_render_ += row.render_seconds;
-      ++frames_done_;
-      progress(f, row, f == end);
-      if (g_stop) {
-        log_ << "wcsph: stopped after frame " << f << "\n";
-        return kExitInterrupted;
-      }
-    }
-    return kExitOk;
+    check_render_inputs(options_.frame_begin,
+                        options_.frame_end < 0 ? total - 1 : options_.frame_end);
+    prepare_folders();
+    return render_frames();
   }
-
-  if (options_.stage == Stage::kRun) start_renderer();
   int first = 0;
-  if (options_.resume) first = load_checkpoint(*simulation);
+  if (options_.resume) first = read_checkpoint(out_ / "checkpoint.bin", scene_, *simulation, rows_);
+  prepare_folders();
+  if (options_.stage == Stage::kRun) start_renderer();
 
   if (!options_.quiet) {
     std::string terms;
@@ -433,41 +481,7 @@ int FrameLoop::execute() {
       }
     }
 
-  for (int frame = first; frame < total; ++frame) {
-    StatsRow row;
-    row.frame = frame;
-    if (frame == 0) {
-      row.sim = simulation->current_stats();
-    } else {
-      simulation->advance_to(scene_.frame_time(frame), row.sim);
-    }
-    row.time = simulation->time();
-    particle_steps_ +=
-        static_cast<double>(row.sim.steps) * static_cast<double>(simulation->fluid_count());
-    const sim::Snapshot snapshot = simulation->snapshot();
-    const auto tw = Clock::now();
-    if (scene_.output.particles)
-      write_particles_ply(out_ / "particles" / frame_name(frame, "ply"), snapshot);
-    total_write_ += seconds_since(tw);
-    if (options_.stage == Stage::kRun) draw(frame, snapshot, row);
-    total_sim_ += row.sim.sim_seconds;
-    total_surface_ += row.surface_seconds;
-    total_render_ += row.render_seconds;
-    rows_.push_back(row);
-    write_stats();
-    ++frames_done_;
-    progress(frame, row, frame == total - 1);
-    const bool stopping = g_stop != 0;
-    const int every = scene_.output.checkpoint_every;
-    if (frame + 1 < total && (stopping || (every > 0 && (frame + 1) % every == 0)))
-      write_checkpoint(frame + 1, *simulation);
-    if (stopping) {
-      if (live_) log_ << "\n";
-      log_ << "wcsph: interrupted; checkpoint written after frame " << frame
-           << "; continue with --resume\n";
-      return kExitInterrupted;
-    }
-  }
+  if (const int code = simulate_frames(*simulation, first); code != kExitOk) return code;
 
   if (options_.stage == Stage::kRun && scene_.output.movie && renderer_ != render::Renderer::kNone)
     make_movie();
@@ -485,11 +499,12 @@ int FrameLoop::execute() {
 }  // namespace
 
 void request_stop() {
-  g_stop = 1;
+  // A second request means "now": the last frame's files are complete on disk already.
+  if (g_stop.exchange(true)) ::_exit(kExitInterrupted);
 }
 
 int run(const Scene& scene, const RunOptions& options, std::ostream& log) {
-  g_stop = 0;
+  g_stop = false;
   FrameLoop loop(scene, options, log);
   try {
     return loop.execute();
@@ -502,8 +517,11 @@ int run(const Scene& scene, const RunOptions& options, std::ostream& log) {
   } catch (const IoError& e) {
     log << "\nwcsph: " << e.what() << "\n";
     return kExitFailed;
+  } catch (const std::bad_alloc&) {
+    log << "\nwcsph: " << scene.source << ": out of memory (the run needs more than it can get)\n";
+    return kExitFailed;
   } catch (const std::exception& e) {
-    log << "\nwcsph: the run failed: " << e.what() << "\n";
+    log << "\nwcsph: " << scene.source << ": the run failed: " << e.what() << "\n";
     return kExitFailed;
   }
 }
