@@ -132,11 +132,11 @@ bool read_png_header(png_structp png, png_infop info, FILE* file, double file_by
   png_read_info(png, info);
   const png_uint_32 w = png_get_image_width(png, info);
   const png_uint_32 h = png_get_image_height(png, info);
-  if (w == 0 || h == 0 || static_cast<double>(w) * h > kMaxPngPixels)
-    png_error(png, "unsupported image size");
   const double raw = (static_cast<double>(png_get_rowbytes(png, info)) + 1.0) * h;
   if (raw > kMaxDeflateRatio * file_bytes)
     png_error(png, "the header claims more pixel data than the file can hold");
+  if (w == 0 || h == 0 || static_cast<double>(w) * h > kMaxPngPixels)
+    png_error(png, "unsupported image size");
   png_set_expand(png);
 #ifdef PNG_READ_SCALE_16_TO_8_SUPPORTED
   png_set_scale_16(png);

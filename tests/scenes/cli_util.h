@@ -1,19 +1,36 @@
 // Helpers for tests that drive the wcsph executable as a user would.
 #pragma once
 
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace wcsph::testing {
 
 struct CommandResult {
-  int exit_code = -1;
+  int exit_code = -1;  // -1: killed by a signal or not started
+  int signal = 0;      // the signal that ended it, if any
+  bool timed_out = false;
+  double seconds = 0.0;
   std::string output;  // stdout and stderr together
+};
+
+// Limits for the child process: 0 means none.
+struct ChildLimits {
+  double seconds = 0.0;             // killed (SIGKILL) after this long
+  std::uint64_t address_space = 0;  // setrlimit(RLIMIT_AS) in the child, bytes
 };
 
 inline std::string shell_quote(const std::string& s) {
@@ -22,22 +39,61 @@ inline std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-// Runs `wcsph ARGS...` (each argument quoted) and captures its output and exit code.
-inline CommandResult run_wcsph(const std::vector<std::string>& args) {
-  std::string cmd = shell_quote(WCSPH_BINARY);
-  for (const auto& a : args) {
-    cmd += ' ';
-    cmd += shell_quote(a);
-  }
-  cmd += " 2>&1";
+// Runs `wcsph ARGS...` as a child process (no shell) and captures its output and exit code.
+inline CommandResult run_wcsph(const std::vector<std::string>& args,
+                               const ChildLimits& limits = {}) {
   CommandResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
+  int fds[2];
+  if (::pipe(fds) != 0) return r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  if (pid < 0) return r;
+  if (pid == 0) {
+    ::dup2(fds[1], 1);
+    ::dup2(fds[1], 2);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    if (limits.address_space > 0) {
+      const rlimit cap{limits.address_space, limits.address_space};
+      ::setrlimit(RLIMIT_AS, &cap);
+    }
+    std::vector<char*> argv{const_cast<char*>(WCSPH_BINARY)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(WCSPH_BINARY, argv.data());
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  while (true) {
+    int wait_ms = -1;
+    if (limits.seconds > 0) {
+      const double left = limits.seconds - elapsed();
+      if (left <= 0) {
+        r.timed_out = true;
+        ::kill(pid, SIGKILL);
+        break;
+      }
+      wait_ms = static_cast<int>(left * 1000) + 1;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = ::poll(&p, 1, wait_ms);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0) continue;
+    const ssize_t n = ::read(fds[0], buf, sizeof(buf));
+    if (n <= 0) break;
+    r.output.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  r.seconds = elapsed();
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
   return r;
 }
 

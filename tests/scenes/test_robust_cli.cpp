@@ -1,16 +1,24 @@
 // Hard cases and bad input through the wcsph executable, as a user meets them (issue 11, and the
 // resume test of issue 8): a forced time step far above the stability limit, numbers that overflow
-// a double, and an interrupted run resumed to the same bytes as an uninterrupted one.
+// a double, and an interrupted run resumed to the same bytes as an uninterrupted one. Issue 18:
+// a table of hostile inputs (files that are no files, headers claiming more than the file holds,
+// damaged checkpoints, unbounded nesting, memory and work), the fuzz seeds, PNGs of every kind,
+// and SIGTERM in the middle of a long frame.
 // Tiny 2D scenes, --threads 1, renderer "none", no movie.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -228,4 +236,557 @@ TEST(RobustCli, GuardStopsAnUnstableRunAndKeepsTheLastGoodFrame) {
   EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_NE(e.path().extension(), ".tmp") << "temporary file left: " << e.path();
+}
+
+// ---- hostile input (issue 18) --------------------------------------------------------------
+// Each row feeds one class of hostile input to a command, as a child process under a 2 GB
+// address-space cap and a time limit, and asserts: exit 1 or 2 (never a signal, never a hang),
+// a message naming the file or key, and, where exit 2 is promised, no file or folder written.
+
+namespace {
+
+constexpr std::uint64_t kCap = std::uint64_t{2} << 30;
+constexpr double kTimeLimit = 60.0;
+
+struct Hostile {
+  std::string name;
+  // Prepares the case in `dir` and returns the command's arguments.
+  std::function<std::vector<std::string>(const fs::path& dir)> setup;
+  std::set<int> exits;     // allowed exit codes
+  std::string names;       // the message must contain this (file or key)
+  std::string nothing_at;  // relative path that must not exist afterwards ("" : no check)
+};
+
+std::string scene_file(const fs::path& dir, const json& doc, const std::string& name = "s.json") {
+  write_text(dir / name, doc.dump());
+  return (dir / name).string();
+}
+
+// A finished `simulate` of the tiny scene (checkpoint after every frame) in dir/out.
+std::string simulated(const fs::path& dir, const json& doc) {
+  const std::string scene = scene_file(dir, doc);
+  const CommandResult r = run_wcsph({"simulate", scene, "--out", (dir / "out").string(), "--quiet",
+                                     "--threads", "1", "--set", "output.checkpoint_every=1"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return scene;
+}
+
+std::string read_bytes(const fs::path& p) {
+  return read_text(p);
+}
+void write_bytes(const fs::path& p, const std::string& b) {
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << b;
+}
+
+// Offsets in checkpoint.bin (scenes/checkpoint.cpp, Solver::save_state): magic, scene string,
+// next frame, stats string, then the solver state (magic, D, counts, dx, h, c, time, step, x...).
+struct CheckpointLayout {
+  std::size_t next = 0, stats = 0, state = 0, time = 0, x = 0;
+};
+CheckpointLayout layout(const std::string& b) {
+  CheckpointLayout l;
+  std::uint64_t n = 0;
+  std::memcpy(&n, b.data() + 8, 8);
+  l.next = 16 + n;
+  l.stats = l.next + 4;
+  std::memcpy(&n, b.data() + l.stats, 8);
+  l.state = l.stats + 8 + n;
+  l.time = l.state + 8 + 4 + 8 + 8 + 3 * 8;
+  l.x = l.time + 8 + 8 + 8;
+  return l;
+}
+template <class T>
+void poke(std::string& b, std::size_t at, T v) {
+  std::memcpy(b.data() + at, &v, sizeof(T));
+}
+
+// A damaged copy of a real checkpoint, for `simulate --resume`.
+Hostile checkpoint_case(const std::string& name, const std::string& names,
+                        std::function<void(std::string&, const CheckpointLayout&)> damage,
+                        bool continuity = false) {
+  return {"checkpoint " + name,
+          [=](const fs::path& dir) {
+            json doc = tiny_scene("ck");
+            if (continuity) doc["solver"] = {{"density", "continuity"}};
+            const std::string scene = simulated(dir, doc);
+            std::string b = read_bytes(dir / "out" / "checkpoint.bin");
+            damage(b, layout(b));
+            write_bytes(dir / "out" / "checkpoint.bin", b);
+            return std::vector<std::string>{"simulate", scene,    "--out", (dir / "out").string(),
+                                            "--resume", "--quiet"};
+          },
+          {1},
+          names,
+          ""};
+}
+
+// A damaged particle file for `render` (splat, so the render stage reads it).
+Hostile ply_case(const std::string& name, const std::string& names,
+                 std::function<void(const fs::path&)> damage) {
+  return {"particle file " + name,
+          [=](const fs::path& dir) {
+            json doc = tiny_scene("ply");
+            doc["render"] = {{"renderer", "splat"}, {"width", 32}, {"height", 32}};
+            const std::string scene = simulated(dir, doc);
+            damage(dir / "out" / "particles" / wcsph::scenes::frame_name(0, "ply"));
+            return std::vector<std::string>{"render",   scene, "--out",  (dir / "out").string(),
+                                            "--frames", "0:0", "--quiet"};
+          },
+          {1, 2},
+          names,
+          "out/frames/frame_0000.png"};
+}
+
+std::string python() {
+  return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
+// PNG files of every kind (tests/scenes/png_kinds.py) in dir/png.
+fs::path png_kinds(const fs::path& dir) {
+  const fs::path png = dir / "png";
+  fs::create_directories(png);
+  const std::string cmd =
+      shell_quote(python()) + " " +
+      shell_quote(std::string(WCSPH_SOURCE_DIR) + "/tests/scenes/png_kinds.py") + " " +
+      shell_quote(png.string()) + " > /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  return png;
+}
+
+std::vector<Hostile> hostile_cases() {
+  std::vector<Hostile> t;
+  const std::vector<std::string> quiet = {"--quiet", "--threads", "1"};
+  auto scene_cmd = [](const std::string& cmd, const std::string& scene, const fs::path& dir) {
+    return std::vector<std::string>{cmd, scene, "--out", (dir / "out").string(), "--quiet"};
+  };
+  // Scene files that are no files, or without bound.
+  t.push_back({"scene /dev/zero",
+               [&](const fs::path& d) { return scene_cmd("simulate", "/dev/zero", d); },
+               {2},
+               "/dev/zero",
+               "out"});
+  t.push_back({"scene FIFO",
+               [&](const fs::path& d) {
+                 ::mkfifo((d / "fifo.json").c_str(), 0644);
+                 return scene_cmd("simulate", (d / "fifo.json").string(), d);
+               },
+               {2},
+               "fifo.json",
+               "out"});
+  t.push_back({"scene folder",
+               [&](const fs::path& d) { return scene_cmd("run", d.string(), d); },
+               {2},
+               "is a folder",
+               "out"});
+  t.push_back({"scene 20 GB (sparse)",
+               [&](const fs::path& d) {
+                 std::ofstream(d / "huge.json").close();
+                 fs::resize_file(d / "huge.json", std::uintmax_t{20} << 30);
+                 return scene_cmd("simulate", (d / "huge.json").string(), d);
+               },
+               {2},
+               "huge.json",
+               "out"});
+  t.push_back({"scene nested 70000 deep",
+               [&](const fs::path& d) {
+                 write_text(d / "deep.json", std::string(70000, '['));
+                 return scene_cmd("simulate", (d / "deep.json").string(), d);
+               },
+               {2},
+               "deep.json",
+               "out"});
+  t.push_back({"--set value nested 65000 deep",
+               [&](const fs::path& d) {
+                 auto a = scene_cmd("simulate", scene_file(d, tiny_scene("x")), d);
+                 a.push_back("--set");
+                 a.push_back("fluid=" + std::string(65000, '[') + std::string(65000, ']'));
+                 return a;
+               },
+               {2},
+               "--set fluid",
+               "out"});
+  t.push_back({"--set path 5000 keys deep",
+               [&](const fs::path& d) {
+                 auto a = scene_cmd("simulate", scene_file(d, tiny_scene("x")), d);
+                 std::string path = "solver";
+                 for (int i = 0; i < 5000; ++i) path += ".k";
+                 a.push_back("--set");
+                 a.push_back(path + "=1");
+                 return a;
+               },
+               {2},
+               "--set solver.k",
+               "out"});
+  t.push_back({"scene path with a non-UTF-8 byte",
+               [&](const fs::path& d) {
+                 json doc = tiny_scene("x");
+                 doc.erase("name");  // the file's stem names the scene
+                 return scene_cmd("simulate", scene_file(d, doc, "sc\xff.json"), d);
+               },
+               {2},
+               "name",
+               "out"});
+  // Memory and work without bound.
+  t.push_back({"10000 copies of one fluid block",
+               [&](const fs::path& d) {
+                 json doc = tiny_scene("x");
+                 for (int i = 0; i < 9999; ++i)
+                   doc["fluid_blocks"].push_back(doc["fluid_blocks"][0]);
+                 return scene_cmd("simulate", scene_file(d, doc), d);
+               },
+               {2},
+               "fluid_blocks",
+               "out"});
+  t.push_back({"more memory than RLIMIT_AS gives",
+               [&](const fs::path& d) {
+                 json doc = tiny_scene("x");
+                 doc["particle_spacing"] = 0.00005;  // 8e6 particles: several GB
+                 return scene_cmd("simulate", scene_file(d, doc), d);
+               },
+               {2},
+               "particle_spacing",
+               "out"});
+  t.push_back({"surface work: radius_ratio 10, cell_ratio 0.05",
+               [&](const fs::path& d) {
+                 return std::vector<std::string>{"run",
+                                                 "--out",
+                                                 (d / "out").string(),
+                                                 "--quiet",
+                                                 "--set",
+                                                 "surface.radius_ratio=10",
+                                                 "--set",
+                                                 "surface.cell_ratio=0.05"};
+               },
+               {2},
+               "surface.cell_ratio",
+               "out"});
+  t.push_back({"render work: 8192 x 8192 x 4096 samples",
+               [&](const fs::path& d) {
+                 return std::vector<std::string>{"run",
+                                                 "--out",
+                                                 (d / "out").string(),
+                                                 "--quiet",
+                                                 "--set",
+                                                 "render.width=8192",
+                                                 "--set",
+                                                 "render.height=8192",
+                                                 "--set",
+                                                 "render.samples=4096"};
+               },
+               {2},
+               "render.samples",
+               "out"});
+  // Exit 2 writes nothing.
+  t.push_back(
+      {"render before simulate",
+       [&](const fs::path& d) { return scene_cmd("render", scene_file(d, tiny_scene("x")), d); },
+       {2},
+       "frame_0000.ply",
+       "out"});
+  t.push_back({"--frames 5:2",
+               [&](const fs::path& d) {
+                 auto a = scene_cmd("render", scene_file(d, tiny_scene("x")), d);
+                 a.insert(a.end(), {"--frames", "5:2"});
+                 return a;
+               },
+               {2},
+               "--frames",
+               "out"});
+  t.push_back({"--resume without a checkpoint",
+               [&](const fs::path& d) {
+                 auto a = scene_cmd("simulate", scene_file(d, tiny_scene("x")), d);
+                 a.push_back("--resume");
+                 return a;
+               },
+               {2},
+               "checkpoint",
+               "out"});
+  t.push_back({"render particles of another scene",
+               [&](const fs::path& d) {
+                 json doc = tiny_scene("x");
+                 doc["render"] = {{"renderer", "splat"}, {"width", 32}, {"height", 32}};
+                 simulated(d, doc);
+                 doc["particle_spacing"] = 0.025;
+                 return scene_cmd("render", scene_file(d, doc, "other.json"), d);
+               },
+               {2},
+               "run.json",
+               "out/frames"});
+  // Particle files.
+  t.push_back(ply_case("claiming 3e7 vertices", "element vertex", [](const fs::path& p) {
+    std::string b = read_bytes(p);
+    const std::string key = "element vertex 50\n";
+    b.replace(b.find(key), key.size(), "element vertex 30000000\n");
+    write_bytes(p, b);
+  }));
+  t.push_back(ply_case("claiming 4e9 vertices", "element vertex", [](const fs::path& p) {
+    std::string b = read_bytes(p);
+    const std::string key = "element vertex 50\n";
+    b.replace(b.find(key), key.size(), "element vertex 4000000000\n");
+    write_bytes(p, b);
+  }));
+  t.push_back(ply_case("a NaN position", "not finite", [](const fs::path& p) {
+    std::string b = read_bytes(p);
+    poke(b, b.find("end_header\n") + 11, std::numeric_limits<float>::quiet_NaN());
+    write_bytes(p, b);
+  }));
+  t.push_back(ply_case("a header without newline", "frame_0000.ply", [](const fs::path& p) {
+    write_bytes(p, "ply\n" + std::string(1 << 20, 'x'));
+  }));
+  t.push_back(ply_case("a FIFO", "frame_0000.ply", [](const fs::path& p) {
+    fs::remove(p);
+    ::mkfifo(p.c_str(), 0644);
+  }));
+  // Checkpoints.
+  t.push_back(
+      checkpoint_case("scene length 2^32", "scene", [](std::string& b, const CheckpointLayout&) {
+        poke<std::uint64_t>(b, 8, std::uint64_t{1} << 32);
+      }));
+  t.push_back(checkpoint_case("next frame 2147483647", "next frame",
+                              [](std::string& b, const CheckpointLayout& l) {
+                                poke<std::int32_t>(b, l.next, 2147483647);
+                              }));
+  t.push_back(
+      checkpoint_case("stats length 2^40", "stats", [](std::string& b, const CheckpointLayout& l) {
+        poke<std::uint64_t>(b, l.stats, std::uint64_t{1} << 40);
+      }));
+  t.push_back(checkpoint_case("time -1e9", "time", [](std::string& b, const CheckpointLayout& l) {
+    poke<double>(b, l.time, -1e9);
+  }));
+  t.push_back(checkpoint_case("time -1.0", "time", [](std::string& b, const CheckpointLayout& l) {
+    poke<double>(b, l.time, -1.0);
+  }));
+  t.push_back(checkpoint_case(
+      "time of another frame", "time",
+      [](std::string& b, const CheckpointLayout& l) { poke<double>(b, l.time, 0.02); }));
+  t.push_back(checkpoint_case(
+      "a NaN position, continuity", "position",
+      [](std::string& b, const CheckpointLayout& l) {
+        poke<double>(b, l.x + 8, std::numeric_limits<double>::quiet_NaN());
+      },
+      true));
+  t.push_back(checkpoint_case(
+      "a position 1e300", "position",
+      [](std::string& b, const CheckpointLayout& l) { poke<double>(b, l.x, 1e300); }));
+  t.push_back(
+      checkpoint_case("truncated", "checkpoint.bin",
+                      [](std::string& b, const CheckpointLayout& l) { b.resize(l.x + 100); }));
+  t.push_back(checkpoint_case("trailing bytes", "checkpoint.bin",
+                              [](std::string& b, const CheckpointLayout&) { b += "x"; }));
+  // PNG files for compare.
+  t.push_back({"PNG claiming 20000 x 20000 in 69 bytes",
+               [&](const fs::path& d) {
+                 const fs::path png = png_kinds(d);
+                 return std::vector<std::string>{"compare", (png / "bomb.png").string(),
+                                                 (png / "grey8.png").string()};
+               },
+               {2},
+               "bomb.png",
+               ""});
+  t.push_back(
+      {"PNG /dev/zero",
+       [&](const fs::path& d) {
+         const fs::path png = png_kinds(d);
+         return std::vector<std::string>{"compare", (png / "grey8.png").string(), "/dev/zero"};
+       },
+       {2},
+       "/dev/zero",
+       ""});
+  t.push_back({"PNG truncated",
+               [&](const fs::path& d) {
+                 const fs::path png = png_kinds(d);
+                 const std::string b = read_bytes(png / "rgb16.png");
+                 write_bytes(png / "cut.png", b.substr(0, b.size() / 2));
+                 return std::vector<std::string>{"compare", (png / "rgb16_ref.png").string(),
+                                                 (png / "cut.png").string()};
+               },
+               {2},
+               "cut.png",
+               ""});
+  t.push_back({"--diff naming the candidate by another path",
+               [&](const fs::path& d) {
+                 const fs::path png = png_kinds(d);
+                 return std::vector<std::string>{"compare", (png / "grey8_ref.png").string(),
+                                                 (png / "grey8.png").string(), "--diff",
+                                                 (png / "." / "grey8.png").string()};
+               },
+               {2},
+               "--diff",
+               ""});
+  t.push_back({"--diff naming the baseline through a hard link",
+               [&](const fs::path& d) {
+                 const fs::path png = png_kinds(d);
+                 fs::create_hard_link(png / "grey8_ref.png", png / "link.png");
+                 return std::vector<std::string>{"compare", (png / "grey8_ref.png").string(),
+                                                 (png / "grey8.png").string(), "--diff",
+                                                 (png / "link.png").string()};
+               },
+               {2},
+               "--diff",
+               ""});
+  (void)quiet;
+  return t;
+}
+
+}  // namespace
+
+TEST(RobustCli, HostileInputIsRefusedCleanly) {
+  const auto cases = hostile_cases();
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Hostile& c = cases[i];
+    SCOPED_TRACE(c.name);
+    const fs::path dir = fresh_dir("hostile_" + std::to_string(i));
+    const auto args = c.setup(dir);
+    // An input must stay as it was (checked for the --diff cases).
+    std::map<fs::path, std::string> pngs;
+    if (fs::is_directory(dir / "png"))
+      for (const auto& e : fs::directory_iterator(dir / "png"))
+        pngs[e.path()] = read_bytes(e.path());
+    const CommandResult r = run_wcsph(args, {kTimeLimit, kCap});
+    EXPECT_FALSE(r.timed_out) << "no answer within " << kTimeLimit << " s";
+    EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << ": " << r.output;
+    EXPECT_TRUE(c.exits.count(r.exit_code)) << "exit " << r.exit_code << ": " << r.output;
+    EXPECT_NE(r.output.find(c.names), std::string::npos)
+        << "the message does not name '" << c.names << "': " << r.output;
+    EXPECT_EQ(r.output.find("terminate called"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("what()"), std::string::npos) << r.output;
+    if (!c.nothing_at.empty()) {
+      EXPECT_FALSE(fs::exists(dir / c.nothing_at)) << "exit 2 wrote " << c.nothing_at;
+    }
+    for (const auto& [path, bytes] : pngs)
+      EXPECT_EQ(read_bytes(path), bytes) << path << " was changed";
+  }
+}
+
+// The fuzz corpus as scene files: whatever the bytes, an answer (0, 1 or 2), never a signal.
+TEST(RobustCli, FuzzSeedsNeverCrashTheLoader) {
+  const fs::path dir = fresh_dir("hostile_seeds");
+  int seeds = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(WCSPH_SOURCE_DIR) / "tests/fuzz/seeds")) {
+    SCOPED_TRACE(e.path().string());
+    ++seeds;
+    const CommandResult r = run_wcsph({"simulate", e.path().string(), "--out",
+                                       (dir / "out").string(), "--quiet", "--set", "time.end=0.02"},
+                                      {kTimeLimit, kCap});
+    EXPECT_EQ(r.signal, 0) << r.output;
+    EXPECT_FALSE(r.timed_out);
+    EXPECT_TRUE(r.exit_code >= 0 && r.exit_code <= 2) << "exit " << r.exit_code << ": " << r.output;
+    if (r.exit_code != 0) {
+      EXPECT_NE(r.output.find(e.path().filename().string()), std::string::npos) << r.output;
+    }
+  }
+  EXPECT_GT(seeds, 0);
+}
+
+// Every legal kind of PNG another tool may write (tests/scenes/png_kinds.py: Adam7, palette with
+// and without tRNS, grey of 1 to 16 bits, alpha, 16-bit channels) compares identical to the plain
+// 8-bit RGB file of the same picture.
+TEST(RobustCli, EveryKindOfPngComparesIdenticalToItsPlainCopy) {
+  const fs::path png = png_kinds(fresh_dir("png_kinds"));
+  int kinds = 0;
+  for (const auto& e : fs::directory_iterator(png)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() < 8 || name.substr(name.size() - 8) != "_ref.png") continue;
+    const fs::path other = png / (name.substr(0, name.size() - 8) + ".png");
+    SCOPED_TRACE(other.string());
+    ++kinds;
+    const CommandResult r = run_wcsph({"compare", e.path().string(), other.string(), "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const json j = json::parse(r.output);
+    EXPECT_TRUE(j["identical"].get<bool>()) << r.output;
+  }
+  EXPECT_GE(kinds, 17);
+}
+
+// A non-UTF-8 byte in --out (legal on Linux): the run works, run.json is valid JSON, and no
+// temporary file stays behind.
+TEST(RobustCli, NonUtf8OutputFolderWorks) {
+  const fs::path dir = fresh_dir("hostile_utf8");
+  write_text(dir / "s.json", tiny_scene("utf8").dump());
+  const fs::path out = dir / "o\xff\xfe";
+  const CommandResult r = run_wcsph(
+      {"simulate", (dir / "s.json").string(), "--out", out.string(), "--quiet", "--threads", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  json run;
+  EXPECT_NO_THROW(run = json::parse(read_text(out / "run.json")));
+  EXPECT_TRUE(run.contains("run")) << run.dump();
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << "temporary file left: " << e.path();
+}
+
+// Overlapping fluid blocks fill their union once: an L made of two overlapping boxes, and
+// identical copies of one block, hold the lattice points of the union counted by brute force.
+TEST(RobustCli, OverlappingFluidBlocksFillTheirUnionOnce) {
+  json doc = tiny_scene("union");
+  const double dx = 0.02;
+  doc["fluid_blocks"] = json::parse(R"([{"min": [0, 0], "max": [0.2, 0.1]},
+                                        {"min": [0, 0], "max": [0.1, 0.3]},
+                                        {"min": [0, 0], "max": [0.1, 0.3]}])");
+  const auto scene = wcsph::scenes::parse_scene(doc, "union.json", "union");
+  const auto sim = wcsph::sim::Simulation::create(scene.sim);
+  // The union on the lattice of the first block (both share its origin and spacing).
+  long expected = 0;
+  for (int j = 0; j < 15; ++j)
+    for (int i = 0; i < 10; ++i) {
+      const double x = (i + 0.5) * dx, y = (j + 0.5) * dx;
+      expected += (x < 0.2 && y < 0.1) || (x < 0.1 && y < 0.3);
+    }
+  EXPECT_EQ(static_cast<long>(sim->fluid_count()), expected);
+  EXPECT_EQ(static_cast<long>(wcsph::sim::estimate(scene.sim).fluid), expected);
+}
+
+// SIGTERM in the middle of a long frame (a frame of many solver steps): exit 130 within a second,
+// the checkpoint of the last finished frame on disk, and --resume gives the bytes of an
+// uninterrupted run.
+TEST(RobustCli, SigtermInALongFrameStopsWithinASecondAndResumes) {
+  const fs::path dir = fresh_dir("robust_long_frame");
+  json doc = tiny_scene("long_frame");
+  doc["particle_spacing"] = 0.004;           // 1250 particles
+  doc["time"] = {{"end", 1.0}, {"fps", 2}};  // frames of 0.5 s: about 1500 steps each
+  write_text(dir / "scene.json", doc.dump());
+  const std::string scene = (dir / "scene.json").string();
+  const fs::path ref = dir / "reference", out = dir / "interrupted";
+  const CommandResult whole =
+      run_wcsph({"simulate", scene, "--out", ref.string(), "--threads", "1", "--quiet"});
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+
+  const fs::path log = dir / "interrupted.log";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    const std::string out_s = out.string();
+    ::execl(WCSPH_BINARY, WCSPH_BINARY, "simulate", scene.c_str(), "--out", out_s.c_str(),
+            "--threads", "1", "--quiet", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const fs::path frame1 = out / "particles" / wcsph::scenes::frame_name(1, "ply");
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(frame1) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // into frame 2
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  const std::string text = read_text(log);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << text;
+  ASSERT_EQ(WEXITSTATUS(status), 130) << text;
+  EXPECT_LT(took, 1.0) << "SIGTERM took " << took << " s to stop the run";
+  EXPECT_NE(text.find("during frame 2"), std::string::npos) << "not stopped mid-frame: " << text;
+  EXPECT_FALSE(fs::exists(out / "particles" / wcsph::scenes::frame_name(2, "ply")));
+  ASSERT_TRUE(fs::exists(out / "checkpoint.bin")) << text;
+
+  const CommandResult resumed = run_wcsph(
+      {"simulate", scene, "--out", out.string(), "--threads", "1", "--quiet", "--resume"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  const auto names = particle_files(ref);
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_EQ(particle_files(out), names);
+  for (const auto& name : names)
+    EXPECT_EQ(read_text(out / "particles" / name), read_text(ref / "particles" / name)) << name;
 }
