@@ -123,6 +123,7 @@ constexpr double kMaxBytesPerParticle2D = 400.0;
 constexpr double kMaxBytesPerParticle3D = 800.0;
 // memory_bytes() counts vector capacities; the allocator's slack and small objects come on top.
 constexpr double kMemoryBytesFactor = 1.1;
+constexpr double kEstimateFactor = 1.25;  // sim::estimate() may exceed the held bytes by this
 // 2x the particles: 2x the bytes within this share. Not exact: the neighbour lists follow the
 // mean neighbour count, lower at walls and the free surface, and vectors grow geometrically.
 constexpr double kLinearTolerance = 0.1;
@@ -219,6 +220,10 @@ TEST_P(MemoryPerParticle, BoundedLinearAndAsReported) {
     EXPECT_GE(m->held, m->reported / kMemoryBytesFactor) << "memory_bytes() over-reports";
     EXPECT_LE(m->held, m->reported * kMemoryBytesFactor) << "memory_bytes() misses allocations";
     EXPECT_LE(m->leftover, 0) << "the simulation leaves memory behind when destroyed";
+    // The estimate the scene loader refuses scenes by counts what is held, neighbour lists
+    // included (measured: 1.02-1.09x the held bytes).
+    EXPECT_GE(m->estimated, m->held) << "sim::estimate() misses allocations";
+    EXPECT_LE(m->estimated, kEstimateFactor * m->held) << "sim::estimate() over-counts";
   }
 }
 
