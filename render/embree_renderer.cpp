@@ -741,7 +741,8 @@ const RenderStats& EmbreeRenderer::last_stats() const {
   return impl_->stats;
 }
 
-ImageF EmbreeRenderer::render(const surface::Mesh& water, std::uint64_t frame_index) {
+ImageF EmbreeRenderer::render(const surface::Mesh& water, std::uint64_t frame_index,
+                              const std::atomic<bool>* stop) {
   Impl& m = *impl_;
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -753,8 +754,10 @@ ImageF EmbreeRenderer::render(const surface::Mesh& water, std::uint64_t frame_in
   const int n_tiles = tiles_x * tiles_y;
   std::vector<std::uint64_t> rays(static_cast<size_t>(n_tiles), 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& r) {
-    for (int tile = r.begin(); tile < r.end(); ++tile)
+    for (int tile = r.begin(); tile < r.end(); ++tile) {
+      if (stop && stop->load(std::memory_order_relaxed)) return;
       m.render_tile(image, tile, tiles_x, frame_index, rays[static_cast<size_t>(tile)]);
+    }
   });
   const auto t2 = Clock::now();
   m.check("render");

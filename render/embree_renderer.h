@@ -19,6 +19,7 @@
 // image is identical for any thread count.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -58,8 +59,10 @@ class EmbreeRenderer {
   EmbreeRenderer& operator=(const EmbreeRenderer&) = delete;
 
   // Linear radiance of one frame (params.width x params.height). The water mesh may be empty.
-  // Throws RenderError on an invalid mesh (index out of range) or an Embree error.
-  ImageF render(const surface::Mesh& water, std::uint64_t frame_index);
+  // Throws RenderError on an invalid mesh (index out of range) or an Embree error. Once `stop`
+  // (if given) reads true, the remaining tiles are skipped: the image is then unfinished.
+  ImageF render(const surface::Mesh& water, std::uint64_t frame_index,
+                const std::atomic<bool>* stop = nullptr);
 
   const RenderStats& last_stats() const;
 

@@ -101,7 +101,8 @@ class FrameLoop {
   void check_render_inputs(int begin, int end) const;
   void prepare_folders();
   void start_renderer();
-  void draw(int frame, const sim::Snapshot& snapshot, StatsRow& row);
+  bool draw(int frame, const sim::Snapshot& snapshot, StatsRow& row);
+  int stop_mid_frame(int frame);
   int render_frames();
   int simulate_frames(sim::Simulation& simulation, int first);
   void remember_state(int next_frame, const sim::Simulation& simulation);
@@ -185,10 +186,11 @@ float FrameLoop::max_speed_scale() const {
   return static_cast<float>(v > 0.0 ? v : 1.0);
 }
 
-void FrameLoop::draw(int frame, const sim::Snapshot& s, StatsRow& row) {
+// False when a stop request came while the frame was traced: its picture is not written.
+bool FrameLoop::draw(int frame, const sim::Snapshot& s, StatsRow& row) {
   const bool want_mesh = scene_.surface.method != surface::Method::kNone &&
                          (renderer_ == render::Renderer::kEmbree || scene_.output.meshes);
-  if (!want_mesh && renderer_ == render::Renderer::kNone) return;
+  if (!want_mesh && renderer_ == render::Renderer::kNone) return true;
   std::vector<Eigen::Vector3f> positions(s.size());
   for (size_t i = 0; i < s.size(); ++i) positions[i] = Eigen::Vector3f(s.x[i], s.y[i], s.z[i]);
   surface::Mesh mesh;
@@ -205,7 +207,8 @@ void FrameLoop::draw(int frame, const sim::Snapshot& s, StatsRow& row) {
   const auto t0 = Clock::now();
   const fs::path png = out_ / "frames" / frame_name(frame, "png");
   if (renderer_ == render::Renderer::kEmbree) {
-    const render::ImageF image = embree_->render(mesh, static_cast<std::uint64_t>(frame));
+    const render::ImageF image = embree_->render(mesh, static_cast<std::uint64_t>(frame), &g_stop);
+    if (g_stop) return false;
     render::write_png(png.string(), render::tone_map(image, scene_.render.exposure));
   } else if (renderer_ == render::Renderer::kSplat) {
     std::vector<float> speeds(s.size());
@@ -217,6 +220,19 @@ void FrameLoop::draw(int frame, const sim::Snapshot& s, StatsRow& row) {
     render::write_png(png.string(), splat_->render(input));
   }
   row.render_seconds = seconds_since(t0);
+  return true;
+}
+
+// Stopped inside `frame`: the last frame done is on disk; its state goes there too.
+int FrameLoop::stop_mid_frame(int frame) {
+  if (live_) log_ << "\n";
+  if (!checkpoint_.empty()) write_checkpoint();
+  log_ << "wcsph: interrupted during frame " << frame << "; "
+       << (checkpoint_.empty() ? std::string("nothing to resume from")
+                               : "checkpoint written after frame " + std::to_string(frame - 1) +
+                                     "; continue with --resume")
+       << "\n";
+  return kExitInterrupted;
 }
 
 void FrameLoop::write_stats() {
@@ -360,7 +376,10 @@ int FrameLoop::render_frames() {
     StatsRow row;
     row.frame = f;
     row.time = s.time;
-    draw(f, s, row);
+    if (!draw(f, s, row)) {
+      log_ << "wcsph: interrupted during frame " << f << "; its picture is not written\n";
+      return kExitInterrupted;
+    }
     total_surface_ += row.surface_seconds;
     total_render_ += row.render_seconds;
     ++frames_done_;
@@ -384,17 +403,7 @@ int FrameLoop::simulate_frames(sim::Simulation& simulation, int first) {
       row.sim = simulation.current_stats();
     } else {
       simulation.advance_to(scene_.frame_time(frame), row.sim);
-      if (simulation.time() < scene_.frame_time(frame)) {
-        // Stopped between two steps: the last frame done is on disk; its state goes there too.
-        if (live_) log_ << "\n";
-        if (!checkpoint_.empty()) write_checkpoint();
-        log_ << "wcsph: interrupted during frame " << frame << "; "
-             << (checkpoint_.empty() ? std::string("nothing to resume from")
-                                     : "checkpoint written after frame " +
-                                           std::to_string(frame - 1) + "; continue with --resume")
-             << "\n";
-        return kExitInterrupted;
-      }
+      if (simulation.time() < scene_.frame_time(frame)) return stop_mid_frame(frame);
     }
     row.time = simulation.time();
     particle_steps_ +=
@@ -404,7 +413,7 @@ int FrameLoop::simulate_frames(sim::Simulation& simulation, int first) {
     if (scene_.output.particles)
       write_particles_ply(out_ / "particles" / frame_name(frame, "ply"), snapshot);
     total_write_ += seconds_since(tw);
-    if (options_.stage == Stage::kRun) draw(frame, snapshot, row);
+    if (options_.stage == Stage::kRun && !draw(frame, snapshot, row)) return stop_mid_frame(frame);
     total_sim_ += row.sim.sim_seconds;
     total_surface_ += row.surface_seconds;
     total_render_ += row.render_seconds;

@@ -74,6 +74,42 @@ long non_finite_values(const fs::path& dir) {
   return bad;
 }
 
+// What a run did when sent SIGTERM.
+struct Interrupted {
+  int status = 0;        // waitpid status
+  double seconds = 0.0;  // from SIGTERM to exit
+  std::string log;       // its stdout and stderr
+};
+
+// Starts `wcsph ARGS...` with its output in `log`, waits until `ready` exists, then `delay` more,
+// sends SIGTERM and waits for it to end.
+Interrupted interrupt_when(const std::vector<std::string>& args, const fs::path& ready,
+                           std::chrono::milliseconds delay, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> argv{const_cast<char*>(WCSPH_BINARY)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(WCSPH_BINARY, argv.data());
+    ::_exit(127);
+  }
+  Interrupted r;
+  if (pid < 0) return r;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(ready) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(delay);
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(pid, SIGTERM);
+  ::waitpid(pid, &r.status, 0);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  r.log = read_text(log);
+  return r;
+}
+
 }  // namespace
 
 // solver.fixed_dt = 10x the CFL limit 0.4 h / c: detected at once, the message names the limit,
@@ -159,28 +195,13 @@ TEST(RobustCli, InterruptedRunResumesToTheSameBytes) {
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
 
   // The interrupted run: started directly, so that the test can signal it.
-  const fs::path log = dir / "interrupted.log";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    const std::string out_s = out.string();
-    ::execl(WCSPH_BINARY, WCSPH_BINARY, "run", scene.c_str(), "--out", out_s.c_str(), "--threads",
-            "1", "--quiet", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(out / "particles" / wcsph::scenes::frame_name(1, "ply")) &&
-         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  const std::string interrupted_log = read_text(log);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << interrupted_log;
-  ASSERT_EQ(WEXITSTATUS(status), 130) << interrupted_log;
+  const Interrupted stopped =
+      interrupt_when({"run", scene, "--out", out.string(), "--threads", "1", "--quiet"},
+                     out / "particles" / wcsph::scenes::frame_name(1, "ply"),
+                     std::chrono::milliseconds(0), dir / "interrupted.log");
+  const std::string& interrupted_log = stopped.log;
+  ASSERT_TRUE(WIFEXITED(stopped.status)) << "killed by a signal: " << interrupted_log;
+  ASSERT_EQ(WEXITSTATUS(stopped.status), 130) << interrupted_log;
   EXPECT_TRUE(fs::exists(out / "checkpoint.bin")) << interrupted_log;
   const auto before = particle_files(out);
   EXPECT_LT(before.size(), particle_files(ref).size()) << "the run was not interrupted early";
@@ -750,32 +771,15 @@ TEST(RobustCli, SigtermInALongFrameStopsWithinASecondAndResumes) {
       run_wcsph({"simulate", scene, "--out", ref.string(), "--threads", "1", "--quiet"});
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
 
-  const fs::path log = dir / "interrupted.log";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    const std::string out_s = out.string();
-    ::execl(WCSPH_BINARY, WCSPH_BINARY, "simulate", scene.c_str(), "--out", out_s.c_str(),
-            "--threads", "1", "--quiet", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const fs::path frame1 = out / "particles" / wcsph::scenes::frame_name(1, "ply");
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(frame1) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // into frame 2
-  const auto sent = std::chrono::steady_clock::now();
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  const double took =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
-  const std::string text = read_text(log);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << text;
-  ASSERT_EQ(WEXITSTATUS(status), 130) << text;
+  // 100 ms into frame 2.
+  const Interrupted stopped =
+      interrupt_when({"simulate", scene, "--out", out.string(), "--threads", "1", "--quiet"},
+                     out / "particles" / wcsph::scenes::frame_name(1, "ply"),
+                     std::chrono::milliseconds(100), dir / "interrupted.log");
+  const std::string& text = stopped.log;
+  const double took = stopped.seconds;
+  ASSERT_TRUE(WIFEXITED(stopped.status)) << "killed by a signal: " << text;
+  ASSERT_EQ(WEXITSTATUS(stopped.status), 130) << text;
   EXPECT_LT(took, 1.0) << "SIGTERM took " << took << " s to stop the run";
   EXPECT_NE(text.find("during frame 2"), std::string::npos) << "not stopped mid-frame: " << text;
   EXPECT_FALSE(fs::exists(out / "particles" / wcsph::scenes::frame_name(2, "ply")));
@@ -789,4 +793,22 @@ TEST(RobustCli, SigtermInALongFrameStopsWithinASecondAndResumes) {
   EXPECT_EQ(particle_files(out), names);
   for (const auto& name : names)
     EXPECT_EQ(read_text(out / "particles" / name), read_text(ref / "particles" / name)) << name;
+}
+
+// SIGTERM while a frame is ray traced (Embree, 640 x 360 at 64 samples: seconds a frame): the
+// tiles not yet started are skipped, exit 130 within a second, and no picture of the frame.
+TEST(RobustCli, SigtermWhileTracingStopsWithinASecond) {
+  const fs::path dir = fresh_dir("robust_long_render");
+  const fs::path out = dir / "out";
+  const Interrupted stopped =
+      interrupt_when({"run", "--out", out.string(), "--quiet", "--set", "render.width=640", "--set",
+                      "render.height=360", "--set", "render.samples=64", "--set", "time.end=0.1",
+                      "--set", "particle_spacing=0.02"},
+                     out / "particles" / wcsph::scenes::frame_name(0, "ply"),
+                     std::chrono::milliseconds(300), dir / "interrupted.log");
+  ASSERT_TRUE(WIFEXITED(stopped.status)) << "killed by a signal: " << stopped.log;
+  ASSERT_EQ(WEXITSTATUS(stopped.status), 130) << stopped.log;
+  EXPECT_LT(stopped.seconds, 1.0) << "SIGTERM took " << stopped.seconds << " s: " << stopped.log;
+  EXPECT_NE(stopped.log.find("during frame 0"), std::string::npos) << stopped.log;
+  EXPECT_FALSE(fs::exists(out / "frames" / wcsph::scenes::frame_name(0, "png")));
 }
