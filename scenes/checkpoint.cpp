@@ -112,8 +112,8 @@ int read_checkpoint(const fs::path& path, const Scene& scene, sim::Simulation& s
   if (!fs::exists(path))
     throw SceneError("--resume: no checkpoint at " + path.string() +
                      " (start the run without --resume)");
-  if (const auto problem = input_file_problem(path, kMaxCheckpointBytes, size))
-    throw IoError(path.string() + ": the checkpoint " + *problem);
+  if (const auto problem = input_file_problem(path, "checkpoint", kMaxCheckpointBytes, size))
+    throw IoError(path.string() + ": " + *problem);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path.string() + ": cannot open the checkpoint (unreadable)");
   char magic[8];

@@ -6,19 +6,19 @@ namespace wcsph::scenes {
 
 namespace fs = std::filesystem;
 
-std::optional<std::string> input_file_problem(const fs::path& path, std::uintmax_t max_bytes,
-                                              std::uintmax_t& size) {
+std::optional<std::string> input_file_problem(const fs::path& path, const std::string& what,
+                                              std::uintmax_t max_bytes, std::uintmax_t& size) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) return "cannot open: no such file";
-  if (fs::is_directory(status)) return "is a folder, not a file";
+  if (ec || !fs::exists(status)) return "cannot open the " + what + " (missing or unreadable)";
+  if (fs::is_directory(status)) return "the " + what + " is a folder, not a file";
   if (!fs::is_regular_file(status))
-    return "is not a regular file (a FIFO, socket or device is never read)";
+    return "the " + what + " is not a regular file (a FIFO, socket or device is never read)";
   size = fs::file_size(path, ec);
-  if (ec) return "cannot read its size: " + ec.message();
+  if (ec) return "cannot read the size of the " + what + ": " + ec.message();
   if (size > max_bytes)
-    return "is " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) +
-           " such a file may hold";
+    return "the " + what + " is " + std::to_string(size) + " bytes, more than the " +
+           std::to_string(max_bytes) + " it may hold";
   return std::nullopt;
 }
 

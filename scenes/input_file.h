@@ -11,9 +11,11 @@
 namespace wcsph::scenes {
 
 // Why `path` cannot be read as an input file of at most `max_bytes` (missing, not a regular
-// file, too large), or nothing; `size` receives its length in bytes.
+// file, too large), or nothing; `what` names the file in the message ("scene file");
+// `size` receives its length in bytes.
 std::optional<std::string> input_file_problem(const std::filesystem::path& path,
-                                              std::uintmax_t max_bytes, std::uintmax_t& size);
+                                              const std::string& what, std::uintmax_t max_bytes,
+                                              std::uintmax_t& size);
 
 // The whole file, at most `size` bytes as input_file_problem measured it; nothing when it cannot
 // be read.

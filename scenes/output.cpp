@@ -94,8 +94,8 @@ sim::Snapshot read_particles_ply(const fs::path& path) {
     return IoError(path.string() + ": not a wcsph particle PLY: " + what);
   };
   std::uintmax_t size = 0;
-  if (const auto problem = input_file_problem(path, kMaxParticleFileBytes, size))
-    throw IoError(path.string() + ": the particle file " + *problem);
+  if (const auto problem = input_file_problem(path, "particle file", kMaxParticleFileBytes, size))
+    throw IoError(path.string() + ": " + *problem);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path.string() + ": cannot open the particle file (unreadable)");
   // Bounded lines: a header without newlines is refused, never read whole.

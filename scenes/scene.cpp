@@ -747,7 +747,7 @@ void apply_override(json& document, const std::string& assignment) {
 
 json read_scene_document(const std::filesystem::path& path) {
   std::uintmax_t size = 0;
-  if (const auto problem = input_file_problem(path, kMaxSceneBytes, size))
+  if (const auto problem = input_file_problem(path, "scene file", kMaxSceneBytes, size))
     throw SceneError(path.string() + ": " + *problem);
   const auto text = read_input_file(path, size);
   if (!text) throw SceneError(path.string() + ": cannot open the scene file (unreadable)");
