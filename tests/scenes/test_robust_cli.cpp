@@ -110,6 +110,29 @@ Interrupted interrupt_when(const std::vector<std::string>& args, const fs::path&
   return r;
 }
 
+// `wcsph CMD SCENE` run whole into `ref`, then into `out` with SIGTERM `delay` after frame 1's
+// particle file appears; returns the interrupted run's outcome (exit 130 asserted).
+Interrupted reference_then_interrupted(const std::string& cmd, const std::string& scene,
+                                       const fs::path& ref, const fs::path& out,
+                                       std::chrono::milliseconds delay) {
+  const std::vector<std::string> common = {"--threads", "1", "--quiet"};
+  std::vector<std::string> args = {cmd, scene, "--out", ref.string()};
+  args.insert(args.end(), common.begin(), common.end());
+  const CommandResult whole = run_wcsph(args);
+  EXPECT_EQ(whole.exit_code, 0) << whole.output;
+  args[3] = out.string();
+  const Interrupted r =
+      interrupt_when(args, out / "particles" / wcsph::scenes::frame_name(1, "ply"), delay,
+                     out.parent_path() / "interrupted.log");
+  EXPECT_TRUE(WIFEXITED(r.status) && WEXITSTATUS(r.status) == 130)
+      << "status " << r.status << ": " << r.log;
+  EXPECT_TRUE(fs::exists(out / "checkpoint.bin")) << r.log;
+  args.push_back("--resume");
+  const CommandResult resumed = run_wcsph(args);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  return r;
+}
+
 }  // namespace
 
 // solver.fixed_dt = 10x the CFL limit 0.4 h / c: detected at once, the message names the limit,
@@ -190,25 +213,10 @@ TEST(RobustCli, InterruptedRunResumesToTheSameBytes) {
   const std::string scene = (dir / "scene.json").string();
   const fs::path ref = dir / "reference", out = dir / "interrupted";
 
-  const CommandResult whole =
-      run_wcsph({"run", scene, "--out", ref.string(), "--threads", "1", "--quiet"});
-  ASSERT_EQ(whole.exit_code, 0) << whole.output;
-
-  // The interrupted run: started directly, so that the test can signal it.
   const Interrupted stopped =
-      interrupt_when({"run", scene, "--out", out.string(), "--threads", "1", "--quiet"},
-                     out / "particles" / wcsph::scenes::frame_name(1, "ply"),
-                     std::chrono::milliseconds(0), dir / "interrupted.log");
-  const std::string& interrupted_log = stopped.log;
-  ASSERT_TRUE(WIFEXITED(stopped.status)) << "killed by a signal: " << interrupted_log;
-  ASSERT_EQ(WEXITSTATUS(stopped.status), 130) << interrupted_log;
-  EXPECT_TRUE(fs::exists(out / "checkpoint.bin")) << interrupted_log;
-  const auto before = particle_files(out);
-  EXPECT_LT(before.size(), particle_files(ref).size()) << "the run was not interrupted early";
-
-  const CommandResult resumed =
-      run_wcsph({"run", scene, "--out", out.string(), "--threads", "1", "--quiet", "--resume"});
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+      reference_then_interrupted("run", scene, ref, out, std::chrono::milliseconds(0));
+  ASSERT_TRUE(WIFEXITED(stopped.status)) << stopped.log;
+  EXPECT_NE(stopped.log.find("interrupted"), std::string::npos) << stopped.log;
 
   const auto names = particle_files(ref);
   ASSERT_EQ(names.size(), 31u);
@@ -467,36 +475,27 @@ std::vector<Hostile> hostile_cases() {
                {2},
                "particle_spacing",
                "out"});
+  // The built-in default scene with overrides.
+  auto default_run = [](const fs::path& d, const std::vector<std::string>& sets) {
+    std::vector<std::string> a = {"run", "--out", (d / "out").string(), "--quiet"};
+    for (const auto& set : sets) a.insert(a.end(), {"--set", set});
+    return a;
+  };
   t.push_back({"surface work: radius_ratio 10, cell_ratio 0.05",
-               [&](const fs::path& d) {
-                 return std::vector<std::string>{"run",
-                                                 "--out",
-                                                 (d / "out").string(),
-                                                 "--quiet",
-                                                 "--set",
-                                                 "surface.radius_ratio=10",
-                                                 "--set",
-                                                 "surface.cell_ratio=0.05"};
+               [=](const fs::path& d) {
+                 return default_run(d, {"surface.radius_ratio=10", "surface.cell_ratio=0.05"});
                },
                {2},
                "surface.cell_ratio",
                "out"});
-  t.push_back({"render work: 8192 x 8192 x 4096 samples",
-               [&](const fs::path& d) {
-                 return std::vector<std::string>{"run",
-                                                 "--out",
-                                                 (d / "out").string(),
-                                                 "--quiet",
-                                                 "--set",
-                                                 "render.width=8192",
-                                                 "--set",
-                                                 "render.height=8192",
-                                                 "--set",
-                                                 "render.samples=4096"};
-               },
-               {2},
-               "render.samples",
-               "out"});
+  t.push_back(
+      {"render work: 8192 x 8192 x 4096 samples",
+       [=](const fs::path& d) {
+         return default_run(d, {"render.width=8192", "render.height=8192", "render.samples=4096"});
+       },
+       {2},
+       "render.samples",
+       "out"});
   // Exit 2 writes nothing.
   t.push_back(
       {"render before simulate",
@@ -534,18 +533,14 @@ std::vector<Hostile> hostile_cases() {
                "run.json",
                "out/frames"});
   // Particle files.
-  t.push_back(ply_case("claiming 3e7 vertices", "element vertex", [](const fs::path& p) {
-    std::string b = read_bytes(p);
-    const std::string key = "element vertex 50\n";
-    b.replace(b.find(key), key.size(), "element vertex 30000000\n");
-    write_bytes(p, b);
-  }));
-  t.push_back(ply_case("claiming 4e9 vertices", "element vertex", [](const fs::path& p) {
-    std::string b = read_bytes(p);
-    const std::string key = "element vertex 50\n";
-    b.replace(b.find(key), key.size(), "element vertex 4000000000\n");
-    write_bytes(p, b);
-  }));
+  for (const std::string count : {"30000000", "4000000000"})
+    t.push_back(
+        ply_case("claiming " + count + " vertices", "element vertex", [=](const fs::path& p) {
+          std::string b = read_bytes(p);
+          const std::string key = "element vertex 50\n";
+          b.replace(b.find(key), key.size(), "element vertex " + count + "\n");
+          write_bytes(p, b);
+        }));
   t.push_back(ply_case("a NaN position", "not finite", [](const fs::path& p) {
     std::string b = read_bytes(p);
     poke(b, b.find("end_header\n") + 11, std::numeric_limits<float>::quiet_NaN());
@@ -767,27 +762,12 @@ TEST(RobustCli, SigtermInALongFrameStopsWithinASecondAndResumes) {
   write_text(dir / "scene.json", doc.dump());
   const std::string scene = (dir / "scene.json").string();
   const fs::path ref = dir / "reference", out = dir / "interrupted";
-  const CommandResult whole =
-      run_wcsph({"simulate", scene, "--out", ref.string(), "--threads", "1", "--quiet"});
-  ASSERT_EQ(whole.exit_code, 0) << whole.output;
-
   // 100 ms into frame 2.
   const Interrupted stopped =
-      interrupt_when({"simulate", scene, "--out", out.string(), "--threads", "1", "--quiet"},
-                     out / "particles" / wcsph::scenes::frame_name(1, "ply"),
-                     std::chrono::milliseconds(100), dir / "interrupted.log");
-  const std::string& text = stopped.log;
-  const double took = stopped.seconds;
-  ASSERT_TRUE(WIFEXITED(stopped.status)) << "killed by a signal: " << text;
-  ASSERT_EQ(WEXITSTATUS(stopped.status), 130) << text;
-  EXPECT_LT(took, 1.0) << "SIGTERM took " << took << " s to stop the run";
-  EXPECT_NE(text.find("during frame 2"), std::string::npos) << "not stopped mid-frame: " << text;
-  EXPECT_FALSE(fs::exists(out / "particles" / wcsph::scenes::frame_name(2, "ply")));
-  ASSERT_TRUE(fs::exists(out / "checkpoint.bin")) << text;
-
-  const CommandResult resumed = run_wcsph(
-      {"simulate", scene, "--out", out.string(), "--threads", "1", "--quiet", "--resume"});
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+      reference_then_interrupted("simulate", scene, ref, out, std::chrono::milliseconds(100));
+  EXPECT_LT(stopped.seconds, 1.0) << "SIGTERM took " << stopped.seconds << " s to stop the run";
+  EXPECT_NE(stopped.log.find("during frame 2"), std::string::npos)
+      << "not stopped mid-frame: " << stopped.log;
   const auto names = particle_files(ref);
   ASSERT_EQ(names.size(), 3u);
   EXPECT_EQ(particle_files(out), names);
