@@ -5,54 +5,24 @@
 // Expected outcomes: a Scene or a SceneError (which the CLI reports with exit 2).
 // Findings: a crash, a sanitizer report, any other exception, a hang, or a loaded scene that does
 // not load back from its own to_json (the contract of scenes/scene.h).
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <typeinfo>
 #include <vector>
 
+#include "fuzz_util.h"
 #include "scenes/scene.h"
 
 namespace {
 
 using nlohmann::json;
+using wcsph::fuzz::finding;
 using wcsph::scenes::SceneError;
 
 constexpr std::size_t kMaxOverrides = 4;
-
-// One scene file per fuzzing process, in $WCSPH_FUZZ_TMP (.ci/fuzz.sh: a folder in /dev/shm),
-// else the temporary folder; removed at exit.
-const std::filesystem::path& scene_path() {
-  static const std::filesystem::path path = [] {
-    const char* env = std::getenv("WCSPH_FUZZ_TMP");
-    const std::filesystem::path dir =
-        env && *env ? std::filesystem::path(env) : std::filesystem::temp_directory_path();
-    std::filesystem::create_directories(dir);
-    return dir / ("scene_" + std::to_string(::getpid()) + ".json");
-  }();
-  static const bool cleanup = [] {
-    std::atexit([] {
-      std::error_code ec;
-      std::filesystem::remove(scene_path(), ec);
-    });
-    return true;
-  }();
-  (void)cleanup;
-  return path;
-}
-
-[[noreturn]] void finding(const std::string& what) {
-  std::fprintf(stderr, "fuzz_scene finding: %s\n", what.c_str());
-  std::abort();
-}
 
 }  // namespace
 
@@ -67,14 +37,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     start = nul + 1;
   }
 
-  {
-    std::ofstream file(scene_path(), std::ios::binary | std::ios::trunc);
-    file.write(parts[0].data(), static_cast<std::streamsize>(parts[0].size()));
-    if (!file) finding("cannot write " + scene_path().string());
-  }
+  const auto& scene_path = wcsph::fuzz::write_input("scene.json", parts[0]);
 
   try {
-    json document = wcsph::scenes::read_scene_document(scene_path());
+    json document = wcsph::scenes::read_scene_document(scene_path);
     for (std::size_t i = 1; i < parts.size(); ++i)
       wcsph::scenes::apply_override(document, std::string(parts[i]));
     const wcsph::scenes::Scene scene = wcsph::scenes::parse_scene(document, "fuzz.json", "fuzz");
