@@ -19,6 +19,20 @@
 
 namespace wcsph::testing {
 
+// AddressSanitizer reserves terabytes of shadow address space at start, so a child built with it
+// cannot run under RLIMIT_AS; its own allocator refuses absurd sizes instead.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSanitizer = true;
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+
 struct CommandResult {
   int exit_code = -1;  // -1: killed by a signal or not started
   int signal = 0;      // the signal that ended it, if any
@@ -53,7 +67,7 @@ inline CommandResult run_wcsph(const std::vector<std::string>& args,
     ::dup2(fds[1], 2);
     ::close(fds[0]);
     ::close(fds[1]);
-    if (limits.address_space > 0) {
+    if (limits.address_space > 0 && !kAddressSanitizer) {
       const rlimit cap{limits.address_space, limits.address_space};
       ::setrlimit(RLIMIT_AS, &cap);
     }
