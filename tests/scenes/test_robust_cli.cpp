@@ -281,9 +281,10 @@ struct Hostile {
   std::string name;
   // Prepares the case in `dir` and returns the command's arguments.
   std::function<std::vector<std::string>(const fs::path& dir)> setup;
-  std::set<int> exits;     // allowed exit codes
-  std::string names;       // the message must contain this (file or key)
-  std::string nothing_at;  // relative path that must not exist afterwards ("" : no check)
+  std::set<int> exits;             // allowed exit codes
+  std::string names;               // the message must contain this (file or key)
+  std::string nothing_at;          // relative path that must not exist afterwards ("" : no check)
+  bool needs_address_cap = false;  // refused only because of the child's RLIMIT_AS
 };
 
 std::string scene_file(const fs::path& dir, const json& doc, const std::string& name = "s.json") {
@@ -475,6 +476,7 @@ std::vector<Hostile> hostile_cases() {
                {2},
                "particle_spacing",
                "out"});
+  t.back().needs_address_cap = true;
   // The built-in default scene with overrides.
   auto default_run = [](const fs::path& d, const std::vector<std::string>& sets) {
     std::vector<std::string> a = {"run", "--out", (d / "out").string(), "--quiet"};
@@ -651,6 +653,7 @@ TEST(RobustCli, HostileInputIsRefusedCleanly) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const Hostile& c = cases[i];
     SCOPED_TRACE(c.name);
+    if (c.needs_address_cap && kAddressSanitizer) continue;  // no RLIMIT_AS under ASan
     const fs::path dir = fresh_dir("hostile_" + std::to_string(i));
     const auto args = c.setup(dir);
     // An input must stay as it was (checked for the --diff cases).
