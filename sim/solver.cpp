@@ -217,6 +217,7 @@ void Solver<D>::advance_to(double t, FrameStats& stats) {
   neighbor_seconds_ = 0.0;
   double min_dt = std::numeric_limits<double>::infinity(), max_dt = 0.0;
   while (time_ < t) {
+    if (stop_ && stop_->load(std::memory_order_relaxed)) break;  // time() < t tells the caller
     const StepLimits lim = step_limits();
     double dt = lim.min();
     if (cfg_.fixed_dt) {

@@ -132,6 +132,8 @@ class Solver final : public Simulation {
   // frame_stats.cpp
   void update_extrema();
   void check_finite() const;
+  void check_loaded_particles(const std::vector<Vec>& x, const std::vector<Vec>& v,
+                              const std::vector<double>& rho) const;
 
   Config cfg_;
   double dx_, h_, mass_, rho0_, c_, B_, support2_;

@@ -1,9 +1,13 @@
 // The solver state in a binary stream, so a resumed run gives the same bytes as an uninterrupted
 // one: the scene's sizes (checked on load), then every per-particle array in the current order.
+#include <cmath>
 #include <cstring>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
 
 #include "sim/solver.h"
 
@@ -63,6 +67,45 @@ void Solver<D>::save_state(std::ostream& out) const {
   if (!out) throw std::runtime_error("save_state: write failed");
 }
 
+namespace {
+// A loaded particle may be no faster than this many speeds of sound (the time step falls with
+// the speed, so a faster one would stall the run).
+constexpr double kMaxLoadedSpeed = 100.0;
+
+template <class T>
+void require_finite(const std::vector<T>& values, const char* field) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    bool ok;
+    if constexpr (std::is_same_v<T, double>)
+      ok = std::isfinite(values[i]);
+    else
+      ok = values[i].allFinite();
+    if (!ok)
+      throw std::runtime_error(std::string("load_state: ") + field + " of particle slot " +
+                               std::to_string(i) + " is not finite");
+  }
+}
+}  // namespace
+
+// Inside the neighbour grid (the tank grown by the support: the solver puts particles back into
+// the tank), slower than kMaxLoadedSpeed c, and with a density the run would not stop on.
+template <int D>
+void Solver<D>::check_loaded_particles(const std::vector<Vec>& x, const std::vector<Vec>& v,
+                                       const std::vector<double>& rho) const {
+  const Vec lo = tank_lo_.array() - 2.0 * h_, hi = tank_hi_.array() + 2.0 * h_;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if ((x[i].array() < lo.array()).any() || (x[i].array() > hi.array()).any())
+      throw std::runtime_error("load_state: position of particle slot " + std::to_string(i) +
+                               " lies outside the tank");
+    if (v[i].norm() > kMaxLoadedSpeed * c_)
+      throw std::runtime_error("load_state: velocity of particle slot " + std::to_string(i) +
+                               " is faster than 100 times the speed of sound");
+    if (!(rho[i] > 0.0 && rho[i] < kDensityLimit * rho0_))
+      throw std::runtime_error("load_state: density of particle slot " + std::to_string(i) +
+                               " is outside (0, " + std::to_string(kDensityLimit) + " rho0)");
+  }
+}
+
 template <int D>
 void Solver<D>::load_state(std::istream& in) {
   char magic[sizeof(kMagic)];
@@ -87,6 +130,17 @@ void Solver<D>::load_state(std::istream& in) {
   get_vec(in, p_over_rho2, n);
   get_vec(in, drho, drho_.size());
   get_vec(in, id, n);
+  // Every value before any use: the cell sort below indexes the grid with the positions.
+  if (!std::isfinite(t) || t < 0.0) throw std::runtime_error("load_state: time is not a time >= 0");
+  if (s < 0) throw std::runtime_error("load_state: step count is negative");
+  require_finite(x, "position");
+  require_finite(v, "velocity");
+  require_finite(a, "acceleration");
+  require_finite(rho, "density");
+  require_finite(p, "pressure");
+  require_finite(p_over_rho2, "pressure / density^2");
+  require_finite(drho, "density rate");
+  check_loaded_particles(x, v, rho);
   std::vector<char> seen(n, 0);
   for (std::uint32_t k : id) {
     if (k >= n || seen[k]) throw std::runtime_error("load_state: corrupt particle ids");
