@@ -199,160 +199,203 @@ const std::array<McCase, 256>& mc_table() {
   return table;
 }
 
-Mesh extract_surface(const SparseField& field, float iso) {
-  const auto& table = mc_table();
-  const std::size_t nb = field.blocks();
-  const float cell = field.cell;
+namespace {
 
-  // the block itself and its 7 upper neighbours; mesh work only where their states differ
-  std::vector<std::array<std::int32_t, 8>> up(nb);
-  std::vector<std::int32_t> work_index(nb, -1);
-  std::vector<std::int32_t> work;
+// The blocks of the sparse field where the surface can pass: a block whose own state or one of
+// its 7 upper neighbours' states differs (or is mixed). up[b] holds the block and those
+// neighbours (-1 where absent); work_index maps a block to its place in `work`, -1 elsewhere.
+struct WorkBlocks {
+  std::vector<std::array<std::int32_t, 8>> up;
+  std::vector<std::int32_t> work_index, work;
+};
+
+WorkBlocks find_work_blocks(const SparseField& field) {
+  const std::size_t nb = field.blocks();
+  WorkBlocks w{std::vector<std::array<std::int32_t, 8>>(nb), std::vector<std::int32_t>(nb, -1), {}};
   for (std::size_t b = 0; b < nb; ++b) {
     bool differ = false;
     for (int k = 0; k < 8; ++k) {
       const Eigen::Vector3i d(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-      up[b][k] = k == 0 ? static_cast<std::int32_t>(b) : field.find(field.coords[b] + d);
-      const int s = up[b][k] < 0 ? 0 : field.state[up[b][k]];
+      w.up[b][k] = k == 0 ? static_cast<std::int32_t>(b) : field.find(field.coords[b] + d);
+      const int s = w.up[b][k] < 0 ? 0 : field.state[w.up[b][k]];
       if (s == 2 || s != field.state[b]) differ = true;
     }
     if (differ) {
-      work_index[b] = static_cast<std::int32_t>(work.size());
-      work.push_back(static_cast<std::int32_t>(b));
+      w.work_index[b] = static_cast<std::int32_t>(w.work.size());
+      w.work.push_back(static_cast<std::int32_t>(b));
     }
   }
-  std::vector<BlockMesh> out(work.size());
+  return w;
+}
 
-  // pass 1: vertices on the edges each block owns (lower end in the block), and cube cases
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, work.size(), 1), [&](const auto& r) {
-    std::vector<float> P(kPad * kPad * kPad);
-    for (std::size_t w = r.begin(); w < r.end(); ++w) {
-      const std::size_t b = work[w];
-      const Eigen::Vector3i o = field.coords[b] * kBlock;
-      std::fill(P.begin(), P.end(), 0.0f);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const Eigen::Vector3i d(dx, dy, dz);
-            const std::int32_t nbk = field.find(field.coords[b] + d);
-            if (nbk < 0) continue;
-            const float* src = field.values.get() + static_cast<std::size_t>(nbk) * kBlockSamples;
-            Eigen::Vector3i lo, hi;  // padded-local range covered by the neighbour
-            for (int a = 0; a < 3; ++a) {
-              lo[a] = std::max(0, 1 + kBlock * d[a]);
-              hi[a] = std::min(kPad, 1 + kBlock * (d[a] + 1));
+// The block's samples with one sample of its 26 neighbours around them (zero where a neighbour
+// is absent), so the edges and central differences of the block read one array.
+void gather_padded(const SparseField& field, std::size_t b, std::vector<float>& P) {
+  std::fill(P.begin(), P.end(), 0.0f);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Eigen::Vector3i d(dx, dy, dz);
+        const std::int32_t nbk = field.find(field.coords[b] + d);
+        if (nbk < 0) continue;
+        const float* src = field.values.get() + static_cast<std::size_t>(nbk) * kBlockSamples;
+        Eigen::Vector3i lo, hi;  // padded-local range covered by the neighbour
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::max(0, 1 + kBlock * d[a]);
+          hi[a] = std::min(kPad, 1 + kBlock * (d[a] + 1));
+        }
+        for (int z = lo.z(); z < hi.z(); ++z)
+          for (int y = lo.y(); y < hi.y(); ++y)
+            for (int x = lo.x(); x < hi.x(); ++x) {
+              const int sx = x - 1 - kBlock * dx, sy = y - 1 - kBlock * dy,
+                        sz = z - 1 - kBlock * dz;
+              P[pidx(x, y, z)] = src[(sz * kBlock + sy) * kBlock + sx];
             }
-            for (int z = lo.z(); z < hi.z(); ++z)
-              for (int y = lo.y(); y < hi.y(); ++y)
-                for (int x = lo.x(); x < hi.x(); ++x) {
-                  const int sx = x - 1 - kBlock * dx, sy = y - 1 - kBlock * dy,
-                            sz = z - 1 - kBlock * dz;
-                  P[pidx(x, y, z)] = src[(sz * kBlock + sy) * kBlock + sx];
-                }
+      }
+}
+
+// Vertices on the edges the block owns (their lower end in the block), with normals from the
+// field gradient.
+void block_vertices(const std::vector<float>& P, const Eigen::Vector3i& o, float iso, float cell,
+                    BlockMesh& bm) {
+  const int stride[3] = {1, kPad, kPad * kPad};
+  auto grad = [&](int i) {
+    return Eigen::Vector3f(P[i + 1] - P[i - 1], P[i + kPad] - P[i - kPad],
+                           P[i + kPad * kPad] - P[i - kPad * kPad]);
+  };
+  for (int z = 0; z < kBlock; ++z)
+    for (int y = 0; y < kBlock; ++y)
+      for (int x = 0; x < kBlock; ++x) {
+        const int i0 = pidx(x + 1, y + 1, z + 1);
+        const float v0 = P[i0];
+        for (int a = 0; a < 3; ++a) {
+          const int i1 = i0 + stride[a];
+          const float v1 = P[i1];
+          if ((v0 > iso) == (v1 > iso)) continue;
+          if (bm.edge_map.empty()) bm.edge_map.assign(kBlockSamples * 3, 0xffff);
+          const float t = (iso - v0) / (v1 - v0);
+          Eigen::Vector3f p = (o + Eigen::Vector3i(x, y, z)).cast<float>();
+          p[a] += t;
+          Eigen::Vector3f g = (1.0f - t) * grad(i0) + t * grad(i1);
+          // Along the edge the central differences reach a sample beyond each end; across a
+          // film or gap thinner than two cells that sample lies on the far side and can turn
+          // g[a] against the crossing, so the normal would disagree with the winding. The
+          // edge's own difference (the slope that placed the vertex, scaled like a central
+          // difference) always points the way the crossing does.
+          g[a] = 2.0f * (v1 - v0);
+          const float gn = g.norm();
+          Eigen::Vector3f nrm = Eigen::Vector3f::Zero();
+          if (gn > 0.0f && std::isfinite(gn)) {
+            nrm = -g / gn;
+          } else {
+            nrm[a] = v1 > v0 ? -1.0f : 1.0f;
           }
-      BlockMesh& bm = out[w];
-      const int stride[3] = {1, kPad, kPad * kPad};
-      auto grad = [&](int i) {
-        return Eigen::Vector3f(P[i + 1] - P[i - 1], P[i + kPad] - P[i - kPad],
-                               P[i + kPad * kPad] - P[i - kPad * kPad]);
-      };
-      for (int z = 0; z < kBlock; ++z)
-        for (int y = 0; y < kBlock; ++y)
-          for (int x = 0; x < kBlock; ++x) {
-            const int i0 = pidx(x + 1, y + 1, z + 1);
-            const float v0 = P[i0];
-            for (int a = 0; a < 3; ++a) {
-              const int i1 = i0 + stride[a];
-              const float v1 = P[i1];
-              if ((v0 > iso) == (v1 > iso)) continue;
-              if (bm.edge_map.empty()) bm.edge_map.assign(kBlockSamples * 3, 0xffff);
-              const float t = (iso - v0) / (v1 - v0);
-              Eigen::Vector3f p = (o + Eigen::Vector3i(x, y, z)).cast<float>();
-              p[a] += t;
-              Eigen::Vector3f g = (1.0f - t) * grad(i0) + t * grad(i1);
-              // Along the edge the central differences reach a sample beyond each end; across a
-              // film or gap thinner than two cells that sample lies on the far side and can turn
-              // g[a] against the crossing, so the normal would disagree with the winding. The
-              // edge's own difference (the slope that placed the vertex, scaled like a central
-              // difference) always points the way the crossing does.
-              g[a] = 2.0f * (v1 - v0);
-              const float gn = g.norm();
-              Eigen::Vector3f nrm = Eigen::Vector3f::Zero();
-              if (gn > 0.0f && std::isfinite(gn)) {
-                nrm = -g / gn;
-              } else {
-                nrm[a] = v1 > v0 ? -1.0f : 1.0f;
-              }
-              bm.edge_map[((z * kBlock + y) * kBlock + x) * 3 + a] =
-                  static_cast<std::uint16_t>(bm.pos.size());
-              bm.pos.push_back(p * cell);
-              bm.nrm.push_back(nrm);
-            }
-          }
-      bm.cases.assign(kBlockSamples, 0);
-      for (int z = 0; z < kBlock; ++z)
-        for (int y = 0; y < kBlock; ++y)
-          for (int x = 0; x < kBlock; ++x) {
-            int cs = 0;
-            for (int k = 0; k < 8; ++k)
-              if (P[pidx(x + 1 + (k & 1), y + 1 + ((k >> 1) & 1), z + 1 + ((k >> 2) & 1))] > iso)
-                cs |= 1 << k;
-            bm.cases[(z * kBlock + y) * kBlock + x] = static_cast<std::uint8_t>(cs);
-          }
+          bm.edge_map[((z * kBlock + y) * kBlock + x) * 3 + a] =
+              static_cast<std::uint16_t>(bm.pos.size());
+          bm.pos.push_back(p * cell);
+          bm.nrm.push_back(nrm);
+        }
+      }
+}
+
+// The marching-cubes case (corner bits above iso) of every cube of the block.
+void block_cases(const std::vector<float>& P, float iso, BlockMesh& bm) {
+  bm.cases.assign(kBlockSamples, 0);
+  for (int z = 0; z < kBlock; ++z)
+    for (int y = 0; y < kBlock; ++y)
+      for (int x = 0; x < kBlock; ++x) {
+        int cs = 0;
+        for (int k = 0; k < 8; ++k)
+          if (P[pidx(x + 1 + (k & 1), y + 1 + ((k >> 1) & 1), z + 1 + ((k >> 2) & 1))] > iso)
+            cs |= 1 << k;
+        bm.cases[(z * kBlock + y) * kBlock + x] = static_cast<std::uint8_t>(cs);
+      }
+}
+
+// Global index of the vertex on edge e of the cube at local (x, y, z) of work block b: it lives
+// in the block that owns the edge's lower end (b or one of its upper neighbours).
+std::uint32_t edge_vertex(const WorkBlocks& wb, const std::vector<BlockMesh>& out,
+                          const std::vector<std::uint32_t>& voff, std::size_t b, int x, int y,
+                          int z, int e) {
+  const int a = mc_edge_axis(e), c = mc_edge_corner(e);
+  int l[3] = {x + (c & 1), y + ((c >> 1) & 1), z + ((c >> 2) & 1)};
+  int owner = 0;
+  for (int q = 0; q < 3; ++q)
+    if (l[q] >= kBlock) {
+      owner |= 1 << q;
+      l[q] -= kBlock;
     }
-  });
+  const std::int32_t ob = wb.up[b][owner];
+  const std::int32_t ow = ob < 0 ? -1 : wb.work_index[ob];
+  if (ow < 0 || out[ow].edge_map.empty())
+    throw std::logic_error("marching cubes: missing edge owner");
+  const std::uint16_t lv = out[ow].edge_map[((l[2] * kBlock + l[1]) * kBlock + l[0]) * 3 + a];
+  if (lv == 0xffff) throw std::logic_error("marching cubes: missing edge vertex");
+  return voff[ow] + lv;
+}
 
-  std::vector<std::uint32_t> voff(work.size() + 1, 0);
-  for (std::size_t w = 0; w < work.size(); ++w)
-    voff[w + 1] = voff[w] + static_cast<std::uint32_t>(out[w].pos.size());
+// The triangles of work block w, looking up their vertices in the owning blocks.
+void block_triangles(const WorkBlocks& wb, std::vector<BlockMesh>& out,
+                     const std::vector<std::uint32_t>& voff, std::size_t w) {
+  const auto& table = mc_table();
+  const std::size_t b = wb.work[w];
+  BlockMesh& bm = out[w];
+  for (int z = 0; z < kBlock; ++z)
+    for (int y = 0; y < kBlock; ++y)
+      for (int x = 0; x < kBlock; ++x) {
+        const int cs = bm.cases[(z * kBlock + y) * kBlock + x];
+        if (cs == 0 || cs == 255) continue;
+        for (const auto& tri : table[cs].triangles) {
+          std::array<std::uint32_t, 3> t{};
+          for (int v = 0; v < 3; ++v) t[v] = edge_vertex(wb, out, voff, b, x, y, z, tri[v]);
+          bm.tris.push_back(t);
+        }
+      }
+}
 
-  // pass 2: triangles, looking up vertices in the owning block
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, work.size(), 1), [&](const auto& r) {
-    for (std::size_t w = r.begin(); w < r.end(); ++w) {
-      const std::size_t b = work[w];
-      BlockMesh& bm = out[w];
-      for (int z = 0; z < kBlock; ++z)
-        for (int y = 0; y < kBlock; ++y)
-          for (int x = 0; x < kBlock; ++x) {
-            const int cs = bm.cases[(z * kBlock + y) * kBlock + x];
-            if (cs == 0 || cs == 255) continue;
-            for (const auto& tri : table[cs].triangles) {
-              std::array<std::uint32_t, 3> t{};
-              for (int v = 0; v < 3; ++v) {
-                const int e = tri[v], a = mc_edge_axis(e), c = mc_edge_corner(e);
-                int l[3] = {x + (c & 1), y + ((c >> 1) & 1), z + ((c >> 2) & 1)};
-                int owner = 0;
-                for (int q = 0; q < 3; ++q)
-                  if (l[q] >= kBlock) {
-                    owner |= 1 << q;
-                    l[q] -= kBlock;
-                  }
-                const std::int32_t ob = up[b][owner];
-                const std::int32_t ow = ob < 0 ? -1 : work_index[ob];
-                if (ow < 0 || out[ow].edge_map.empty())
-                  throw std::logic_error("marching cubes: missing edge owner");
-                const std::uint16_t lv =
-                    out[ow].edge_map[((l[2] * kBlock + l[1]) * kBlock + l[0]) * 3 + a];
-                if (lv == 0xffff) throw std::logic_error("marching cubes: missing edge vertex");
-                t[v] = voff[ow] + lv;
-              }
-              bm.tris.push_back(t);
-            }
-          }
-    }
-  });
-
+// The blocks' vertices and triangles in block order (the same bytes on any thread count).
+Mesh concatenate(const std::vector<BlockMesh>& out, std::uint32_t vertex_count) {
   Mesh mesh;
   std::size_t nt = 0;
   for (const auto& bm : out) nt += bm.tris.size();
-  mesh.vertices.reserve(voff.back());
-  mesh.normals.reserve(voff.back());
+  mesh.vertices.reserve(vertex_count);
+  mesh.normals.reserve(vertex_count);
   mesh.triangles.reserve(nt);
   for (const auto& bm : out) {
     mesh.vertices.insert(mesh.vertices.end(), bm.pos.begin(), bm.pos.end());
     mesh.normals.insert(mesh.normals.end(), bm.nrm.begin(), bm.nrm.end());
     mesh.triangles.insert(mesh.triangles.end(), bm.tris.begin(), bm.tris.end());
   }
+  return mesh;
+}
+
+}  // namespace
+
+Mesh extract_surface(const SparseField& field, float iso) {
+  const WorkBlocks wb = find_work_blocks(field);
+  std::vector<BlockMesh> out(wb.work.size());
+
+  // pass 1: per block, its vertices and cube cases
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wb.work.size(), 1), [&](const auto& r) {
+    std::vector<float> P(kPad * kPad * kPad);
+    for (std::size_t w = r.begin(); w < r.end(); ++w) {
+      const std::size_t b = wb.work[w];
+      gather_padded(field, b, P);
+      block_vertices(P, field.coords[b] * kBlock, iso, field.cell, out[w]);
+      block_cases(P, iso, out[w]);
+    }
+  });
+
+  std::vector<std::uint32_t> voff(wb.work.size() + 1, 0);
+  for (std::size_t w = 0; w < wb.work.size(); ++w)
+    voff[w + 1] = voff[w] + static_cast<std::uint32_t>(out[w].pos.size());
+
+  // pass 2: triangles, looking up vertices in the owning block
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wb.work.size(), 1), [&](const auto& r) {
+    for (std::size_t w = r.begin(); w < r.end(); ++w) block_triangles(wb, out, voff, w);
+  });
+
+  Mesh mesh = concatenate(out, voff.back());
   orient_normals_to_winding(mesh);
   return mesh;
 }
