@@ -1,4 +1,4 @@
-// Shape preparation for a 1M-triangle mesh (issue 23): a unit sphere by icosphere subdivision
+// Shape preparation for a 1M-triangle mesh: a unit sphere by icosphere subdivision
 // (level 8: 1,310,720 triangles), 1 and 2 threads: the tree (MeshBvh), surface sampling with the
 // box layer's offset (sample_surface) plus Akinci volumes, and filling on the lattice
 // (fill_inside) at dx = 0.01 (126k samples, 4.2M particles inside). Target: under 10 s for all

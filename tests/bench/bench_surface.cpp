@@ -1,4 +1,4 @@
-// Surface reconstruction throughput (issues 4 and 5): particles/s and triangles/s on a
+// Surface reconstruction throughput: particles/s and triangles/s on a
 // dam-break-like frame (a slumped block running up the far wall, plus splash droplets),
 // cell = 0.5 dx, 1 and 2 threads, isotropic and anisotropic kernels.
 //   build-<you>/bin/bench_surface --benchmark_filter=...

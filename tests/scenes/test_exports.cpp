@@ -1,4 +1,4 @@
-// The exports reach other tools (issue 21): the .vtp/.pvd files read back by VTK's own readers
+// The exports reach other tools: the .vtp/.pvd files read back by VTK's own readers
 // (python3-vtk9) hold the particle count, velocity, density and pressure the PLY of the same frame
 // holds and the frame times; output.up_axis z turns every file by (x, y, z) -> (x, -z, y) and the
 // render stage turns it back; the movie is fast-start with BT.709 tags (ffprobe).

@@ -1,4 +1,4 @@
-// The surface mesh files of the default scene (issue 21): in every frame no vertex lies outside
+// The surface mesh files of the default scene: in every frame no vertex lies outside
 // the tank's side walls or floor by more than 0.1 dx (above the open top it may rise), and every
 // face's vertex normals agree with its winding (outward).
 #include <gtest/gtest.h>

@@ -265,7 +265,7 @@ TEST(RobustCli, GuardStopsAnUnstableRunAndKeepsTheLastGoodFrame) {
     EXPECT_NE(e.path().extension(), ".tmp") << "temporary file left: " << e.path();
 }
 
-// ---- hostile input (issue 18) --------------------------------------------------------------
+// ---- hostile input -----------------------------------------------------------------------
 // Each row feeds one class of hostile input to a command, as a child process under a 2 GB
 // address-space cap and a time limit, and asserts: exit 1 or 2 (never a signal, never a hang),
 // a message naming the file or key, and, where exit 2 is promised, no file or folder written.

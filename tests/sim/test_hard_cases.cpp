@@ -1,4 +1,4 @@
-// Hard cases of issue 11 at the solver level: each stays finite and physical, or stops with a
+// Hard cases at the solver level: each stays finite and physical, or stops with a
 // clear message.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

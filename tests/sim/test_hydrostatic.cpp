@@ -1,6 +1,6 @@
 // Still water in a tank (Becker & Teschner 2007 eq. 6 Tait EOS): after 2 s the water is at rest,
 // no particle left the tank, and the pressure follows rho0 g (H - y) within 5 % of rho0 g H (the
-// target of issue 3) in 2D, and in 3D with the lattice walls (WallModel::kAdamiLattice). The
+// project's target) in 2D, and in 3D with the lattice walls (WallModel::kAdamiLattice). The
 // coarse 3D tank on the single Akinci layer (the default walls) is held to its known ~9 % as a
 // regression guard; the 5 % there is asserted with the continuity density (test_continuity.cpp).
 // The measurements and what was tried on the single layer: docs/decisions.md.
@@ -14,7 +14,7 @@
 namespace wcsph::sim {
 namespace {
 
-// The target of issue 3: mean |p - rho0 g (H - y)| under 5 % of rho0 g H.
+// The target: mean |p - rho0 g (H - y)| under 5 % of rho0 g H.
 constexpr double kHydrostaticTarget = 0.05;
 // The single Akinci layer's coarse 3D tank, 9.2 % today: a guard against regressions, not a target.
 constexpr double kSingleLayer3DCoarseGuard = 0.10;

@@ -1,4 +1,4 @@
-// The mesh clipped to the container (issue 21): water pressed against the tank's walls gives a mesh
+// The mesh clipped to the container: water pressed against the tank's walls gives a mesh
 // with no vertex outside the walls (the open top excepted) or inside an obstacle by more than
 // 0.1 dx, still closed and oriented, with vertex normals agreeing with the winding; without the
 // container the same particles' mesh crosses the walls (so the check can fail).
