@@ -438,20 +438,47 @@ render::StaticGeometry Scene::geometry() const {
   return g;
 }
 
-Scene parse_scene(const json& document, const std::string& file, const std::string& stem) {
-  Section top(document, "", file);
-  Scene scene;
-  scene.source = file;
-  top.integer("format", 1, 1, 1);
-  scene.name = top.string("name", stem);
-  if (!valid_name(scene.name))
-    top.fail("name",
-             "expected 1 to 64 letters, digits, '_' or '-' (it names the output folder), "
-             "got \"" +
-                 scene.name + "\"");
-  scene.comment = top.string("comment", "");
-  if (top.has("run")) top.raw("run");  // informational block written into run.json
+namespace {
 
+// Every listed effect by name from the effect table; an unknown name is an error naming it.
+void read_effects(Section& top, sim::Config& c) {
+  Section s = top.child("effects");
+  for (auto it = s.node().begin(); it != s.node().end(); ++it) {
+    const auto& table = effect_table();
+    auto entry = std::find_if(table.begin(), table.end(),
+                              [&](const EffectEntry& e) { return it.key() == e.name; });
+    if (entry == table.end()) {
+      std::string names;
+      for (const auto& e : table)
+        names += (names.empty() ? "\"" : ", \"") + std::string(e.name) + "\"";
+      s.fail(it.key(), "unknown effect (known effects: " + names + ")");
+    }
+    Section params = s.child(it.key());
+    entry->read(params, c);
+    params.finish();
+  }
+  s.finish();
+}
+
+void read_solver(Section& top, sim::Config& c) {
+  Section s = top.child("solver");
+  c.density = s.choice("density", c.density, kDensity);
+  c.kernel = s.choice("kernel", c.kernel, kKernel);
+  c.integrator = s.choice("integrator", c.integrator, kIntegrator);
+  c.wall_model = s.choice("wall_model", c.wall_model, kWallModel);
+  c.smoothing_ratio = s.number("smoothing_ratio", c.smoothing_ratio, sim::kSmoothingRatioRange);
+  c.sound_factor = s.number("sound_factor", c.sound_factor, sim::kSoundFactorRange);
+  c.speed_of_sound = s.optional_number("speed_of_sound", sim::kSpeedOfSoundRange);
+  c.cfl = s.number("cfl", c.cfl, sim::kCflRange);
+  c.clamp_negative_pressure = s.boolean("clamp_negative_pressure", c.clamp_negative_pressure);
+  c.fixed_dt = s.optional_number("fixed_dt", sim::kFixedDtRange);
+  s.finish();
+}
+
+// The simulation's part of the scene (geometry, fluid, effects, solver), checked by the solver's
+// own Config check, its failure reported at the field's key.
+void read_simulation(Section& top, Scene& scene) {
+  const std::string& file = top.file();
   sim::Config& c = scene.sim;
   c.dimension = top.integer("dimension", 3, 2, 3);
   if (!top.has("dimension")) top.fail("dimension", "missing; expected 2 or 3");
@@ -474,38 +501,8 @@ Scene parse_scene(const json& document, const std::string& file, const std::stri
     c.gravity = s.vector("gravity", g0, dim, -kAnyNumber, kAnyNumber);
     s.finish();
   }
-  {
-    Section s = top.child("effects");
-    for (auto it = s.node().begin(); it != s.node().end(); ++it) {
-      const auto& table = effect_table();
-      auto entry = std::find_if(table.begin(), table.end(),
-                                [&](const EffectEntry& e) { return it.key() == e.name; });
-      if (entry == table.end()) {
-        std::string names;
-        for (const auto& e : table)
-          names += (names.empty() ? "\"" : ", \"") + std::string(e.name) + "\"";
-        s.fail(it.key(), "unknown effect (known effects: " + names + ")");
-      }
-      Section params = s.child(it.key());
-      entry->read(params, c);
-      params.finish();
-    }
-    s.finish();
-  }
-  {
-    Section s = top.child("solver");
-    c.density = s.choice("density", c.density, kDensity);
-    c.kernel = s.choice("kernel", c.kernel, kKernel);
-    c.integrator = s.choice("integrator", c.integrator, kIntegrator);
-    c.wall_model = s.choice("wall_model", c.wall_model, kWallModel);
-    c.smoothing_ratio = s.number("smoothing_ratio", c.smoothing_ratio, sim::kSmoothingRatioRange);
-    c.sound_factor = s.number("sound_factor", c.sound_factor, sim::kSoundFactorRange);
-    c.speed_of_sound = s.optional_number("speed_of_sound", sim::kSpeedOfSoundRange);
-    c.cfl = s.number("cfl", c.cfl, sim::kCflRange);
-    c.clamp_negative_pressure = s.boolean("clamp_negative_pressure", c.clamp_negative_pressure);
-    c.fixed_dt = s.optional_number("fixed_dt", sim::kFixedDtRange);
-    s.finish();
-  }
+  read_effects(top, c);
+  read_solver(top, c);
   // The ranges and the geometry of sim::Config: the solver's own check, its failure reported at
   // the field's key. Then the scene format's own rule: no water placed inside an obstacle (the
   // solver would leave it out).
@@ -519,108 +516,143 @@ Scene parse_scene(const json& document, const std::string& file, const std::stri
       if (overlap(c.fluid_blocks[i], c.obstacles[j], dim))
         top.fail("fluid_blocks." + std::to_string(i),
                  "the fluid block overlaps obstacles." + std::to_string(j));
-  {
-    Section s = top.child("time");
-    scene.time.end = s.number("end", scene.time.end, 0.0, 1e5);
-    scene.time.fps = s.number("fps", scene.time.fps, 0.0, 1000.0, true);
-    if (scene.time.end * scene.time.fps > 1e6) s.fail("end", "expected at most 1e6 frames");
-    s.finish();
-  }
-  {
-    Section s = top.child("surface");
-    surface::Params& p = scene.surface;
-    p.method = s.choice("method", dim == 2 ? surface::Method::kNone : p.method, kSurface);
-    p.radius_ratio = s.number("radius_ratio", p.radius_ratio, 0.5, 10.0);
-    p.cell_ratio = s.number("cell_ratio", p.cell_ratio, 0.05, 4.0);
-    p.iso = s.number("iso", p.iso, 0.0, 10.0, true);
-    p.lambda = s.number("lambda", p.lambda, 0.0, 1.0);
-    p.k_r = s.number("k_r", p.k_r, 1.0, 100.0);
-    p.k_n = s.number("k_n", p.k_n, 0.0, 10.0, true);
-    p.n_eps = s.integer("n_eps", p.n_eps, 0, 1000);
-    p.own_density = s.boolean("own_density", p.own_density);
-    p.aniso_radius_ratio = s.number("aniso_radius_ratio", p.aniso_radius_ratio, 0.5, 10.0);
-    p.aniso_scale = s.number("aniso_scale", p.aniso_scale, 0.1, 10.0);
-    p.aniso_iso = s.number("aniso_iso", p.aniso_iso, 0.0, 10.0, true);
-    s.finish();
-  }
-  {
-    Section s = top.child("render");
-    render::Params& p = scene.render;
-    p.renderer = s.choice("renderer", dim == 2 ? render::Renderer::kSplat : p.renderer, kRenderer);
-    p.width = s.integer("width", p.width, 16, 8192);
-    p.height = s.integer("height", p.height, 16, 8192);
-    p.samples = s.integer("samples", p.samples, 1, 4096);
-    p.max_depth = s.integer("max_depth", p.max_depth, 1, 64);
-    p.exposure = static_cast<float>(s.number("exposure", p.exposure, 0.0, 1e3, true));
-    p.particle_radius =
-        static_cast<float>(s.number("particle_radius", p.particle_radius, 0.0, 10.0, true));
-    p.sun_direction = s.vector("sun_direction", p.sun_direction.cast<double>(), 3).cast<float>();
-    if (p.sun_direction.norm() <= 0.0f) s.fail("sun_direction", "expected a non-zero vector");
-    {
-      Section w = s.child("water");
-      p.water.ior = static_cast<float>(w.number("ior", p.water.ior, 1.0, 3.0));
-      p.water.absorption =
-          w.vector("absorption", p.water.absorption.cast<double>(), 3, 0.0, 1e4).cast<float>();
-      w.finish();
-    }
-    {
-      scene.camera_given = s.has("camera");
-      Section cam = s.child("camera");
-      render::CameraParams framed = render::default_camera(
-          scene.geometry(), static_cast<float>(p.width) / static_cast<float>(p.height));
-      p.camera.position = cam.vector("position", framed.position.cast<double>(), 3).cast<float>();
-      p.camera.look_at = cam.vector("look_at", framed.look_at.cast<double>(), 3).cast<float>();
-      p.camera.up = cam.vector("up", framed.up.cast<double>(), 3).cast<float>();
-      p.camera.fov_deg =
-          static_cast<float>(cam.number("fov_deg", framed.fov_deg, 0.0, 180.0, true, true));
-      if ((p.camera.look_at - p.camera.position).norm() <= 0.0f)
-        cam.fail("look_at", "expected a point different from camera.position");
-      const Eigen::Vector3f view = (p.camera.look_at - p.camera.position).normalized();
-      if (p.camera.up.norm() <= 0.0f || view.cross(p.camera.up.normalized()).norm() < 1e-4f)
-        cam.fail("up", "expected a vector not parallel to the viewing direction");
-      cam.finish();
-    }
-    s.finish();
-  }
-  {
-    Section s = top.child("output");
-    scene.output.particles = s.boolean("particles", scene.output.particles);
-    scene.output.meshes = s.boolean("meshes", scene.output.meshes);
-    scene.output.particle_format =
-        s.choice("particle_format", scene.output.particle_format, kFileFormat);
-    scene.output.mesh_format = s.choice("mesh_format", scene.output.mesh_format, kFileFormat);
-    scene.output.up_axis = s.choice("up_axis", scene.output.up_axis, kUpAxis);
-    scene.output.movie = s.boolean("movie", scene.output.movie);
-    scene.output.checkpoint_every =
-        s.integer("checkpoint_every", scene.output.checkpoint_every, 0, 1000000);
-    s.finish();
-  }
-  top.finish();
+}
 
-  // Size: refuse before anything is allocated.
+void read_time(Section& top, Scene& scene) {
+  Section s = top.child("time");
+  scene.time.end = s.number("end", scene.time.end, 0.0, 1e5);
+  scene.time.fps = s.number("fps", scene.time.fps, 0.0, 1000.0, true);
+  if (scene.time.end * scene.time.fps > 1e6) s.fail("end", "expected at most 1e6 frames");
+  s.finish();
+}
+
+void read_surface(Section& top, Scene& scene) {
+  const int dim = scene.sim.dimension;
+  Section s = top.child("surface");
+  surface::Params& p = scene.surface;
+  p.method = s.choice("method", dim == 2 ? surface::Method::kNone : p.method, kSurface);
+  p.radius_ratio = s.number("radius_ratio", p.radius_ratio, 0.5, 10.0);
+  p.cell_ratio = s.number("cell_ratio", p.cell_ratio, 0.05, 4.0);
+  p.iso = s.number("iso", p.iso, 0.0, 10.0, true);
+  p.lambda = s.number("lambda", p.lambda, 0.0, 1.0);
+  p.k_r = s.number("k_r", p.k_r, 1.0, 100.0);
+  p.k_n = s.number("k_n", p.k_n, 0.0, 10.0, true);
+  p.n_eps = s.integer("n_eps", p.n_eps, 0, 1000);
+  p.own_density = s.boolean("own_density", p.own_density);
+  p.aniso_radius_ratio = s.number("aniso_radius_ratio", p.aniso_radius_ratio, 0.5, 10.0);
+  p.aniso_scale = s.number("aniso_scale", p.aniso_scale, 0.1, 10.0);
+  p.aniso_iso = s.number("aniso_iso", p.aniso_iso, 0.0, 10.0, true);
+  s.finish();
+}
+
+// The camera, framed from the tank where the scene gives none.
+void read_camera(Section& s, Scene& scene) {
+  scene.camera_given = s.has("camera");
+  Section cam = s.child("camera");
+  render::Params& p = scene.render;
+  render::CameraParams framed = render::default_camera(
+      scene.geometry(), static_cast<float>(p.width) / static_cast<float>(p.height));
+  p.camera.position = cam.vector("position", framed.position.cast<double>(), 3).cast<float>();
+  p.camera.look_at = cam.vector("look_at", framed.look_at.cast<double>(), 3).cast<float>();
+  p.camera.up = cam.vector("up", framed.up.cast<double>(), 3).cast<float>();
+  p.camera.fov_deg =
+      static_cast<float>(cam.number("fov_deg", framed.fov_deg, 0.0, 180.0, true, true));
+  if ((p.camera.look_at - p.camera.position).norm() <= 0.0f)
+    cam.fail("look_at", "expected a point different from camera.position");
+  const Eigen::Vector3f view = (p.camera.look_at - p.camera.position).normalized();
+  if (p.camera.up.norm() <= 0.0f || view.cross(p.camera.up.normalized()).norm() < 1e-4f)
+    cam.fail("up", "expected a vector not parallel to the viewing direction");
+  cam.finish();
+}
+
+void read_render(Section& top, Scene& scene) {
+  const int dim = scene.sim.dimension;
+  Section s = top.child("render");
+  render::Params& p = scene.render;
+  p.renderer = s.choice("renderer", dim == 2 ? render::Renderer::kSplat : p.renderer, kRenderer);
+  p.width = s.integer("width", p.width, 16, 8192);
+  p.height = s.integer("height", p.height, 16, 8192);
+  p.samples = s.integer("samples", p.samples, 1, 4096);
+  p.max_depth = s.integer("max_depth", p.max_depth, 1, 64);
+  p.exposure = static_cast<float>(s.number("exposure", p.exposure, 0.0, 1e3, true));
+  p.particle_radius =
+      static_cast<float>(s.number("particle_radius", p.particle_radius, 0.0, 10.0, true));
+  p.sun_direction = s.vector("sun_direction", p.sun_direction.cast<double>(), 3).cast<float>();
+  if (p.sun_direction.norm() <= 0.0f) s.fail("sun_direction", "expected a non-zero vector");
   {
-    double fluid = 0.0;
-    for (const auto& b : c.fluid_blocks) {
-      double n = 1.0;
-      for (int a = 0; a < dim; ++a) n *= std::ceil((b.max[a] - b.min[a]) / c.spacing);
-      fluid += n;
-    }
-    double area = 0.0;  // tank walls (boundary particles), rough
-    const Eigen::Vector3d e = (c.tank.max - c.tank.min) / c.spacing;
-    area = dim == 2 ? 2.0 * e.y() + e.x() : e.x() * e.z() + 2.0 * e.y() * (e.x() + e.z());
-    const double budget = 0.8 * physical_memory_bytes();
-    double bytes = fluid * 400.0 + area * 100.0;  // rough; refined by the solver below
-    if (fluid < 1e9 && area < 1e9) {
-      const sim::ParticleEstimate est = sim::estimate(c);  // overlapping blocks counted once
-      bytes = static_cast<double>(est.bytes);
-      fluid = static_cast<double>(est.fluid);
-    }
-    if (fluid > 2e9 || bytes > budget)
-      top.fail("particle_spacing", "the scene would create about " + fmt(std::round(fluid)) +
-                                       " fluid particles needing about " + human_bytes(bytes) +
-                                       " of memory, more than this machine can give (" +
-                                       human_bytes(budget) + "); use a larger particle_spacing");
+    Section w = s.child("water");
+    p.water.ior = static_cast<float>(w.number("ior", p.water.ior, 1.0, 3.0));
+    p.water.absorption =
+        w.vector("absorption", p.water.absorption.cast<double>(), 3, 0.0, 1e4).cast<float>();
+    w.finish();
   }
+  read_camera(s, scene);
+  s.finish();
+}
+
+void read_output(Section& top, Scene& scene) {
+  Section s = top.child("output");
+  scene.output.particles = s.boolean("particles", scene.output.particles);
+  scene.output.meshes = s.boolean("meshes", scene.output.meshes);
+  scene.output.particle_format =
+      s.choice("particle_format", scene.output.particle_format, kFileFormat);
+  scene.output.mesh_format = s.choice("mesh_format", scene.output.mesh_format, kFileFormat);
+  scene.output.up_axis = s.choice("up_axis", scene.output.up_axis, kUpAxis);
+  scene.output.movie = s.boolean("movie", scene.output.movie);
+  scene.output.checkpoint_every =
+      s.integer("checkpoint_every", scene.output.checkpoint_every, 0, 1000000);
+  s.finish();
+}
+
+// Size: refuse before anything is allocated.
+void check_size(Section& top, const sim::Config& c) {
+  const int dim = c.dimension;
+  double fluid = 0.0;
+  for (const auto& b : c.fluid_blocks) {
+    double n = 1.0;
+    for (int a = 0; a < dim; ++a) n *= std::ceil((b.max[a] - b.min[a]) / c.spacing);
+    fluid += n;
+  }
+  double area = 0.0;  // tank walls (boundary particles), rough
+  const Eigen::Vector3d e = (c.tank.max - c.tank.min) / c.spacing;
+  area = dim == 2 ? 2.0 * e.y() + e.x() : e.x() * e.z() + 2.0 * e.y() * (e.x() + e.z());
+  const double budget = 0.8 * physical_memory_bytes();
+  double bytes = fluid * 400.0 + area * 100.0;  // rough; refined by the solver below
+  if (fluid < 1e9 && area < 1e9) {
+    const sim::ParticleEstimate est = sim::estimate(c);  // overlapping blocks counted once
+    bytes = static_cast<double>(est.bytes);
+    fluid = static_cast<double>(est.fluid);
+  }
+  if (fluid > 2e9 || bytes > budget)
+    top.fail("particle_spacing", "the scene would create about " + fmt(std::round(fluid)) +
+                                     " fluid particles needing about " + human_bytes(bytes) +
+                                     " of memory, more than this machine can give (" +
+                                     human_bytes(budget) + "); use a larger particle_spacing");
+}
+
+}  // namespace
+
+Scene parse_scene(const json& document, const std::string& file, const std::string& stem) {
+  Section top(document, "", file);
+  Scene scene;
+  scene.source = file;
+  top.integer("format", 1, 1, 1);
+  scene.name = top.string("name", stem);
+  if (!valid_name(scene.name))
+    top.fail("name",
+             "expected 1 to 64 letters, digits, '_' or '-' (it names the output folder), "
+             "got \"" +
+                 scene.name + "\"");
+  scene.comment = top.string("comment", "");
+  if (top.has("run")) top.raw("run");  // informational block written into run.json
+
+  read_simulation(top, scene);
+  read_time(top, scene);
+  read_surface(top, scene);
+  read_render(top, scene);
+  read_output(top, scene);
+  top.finish();
+  check_size(top, scene.sim);
   return scene;
 }
 
