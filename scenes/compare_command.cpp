@@ -111,6 +111,94 @@ void add_compare_options(CLI::App& sub, CompareArgs& args) {
   sub.add_flag("--json", args.json, "Print one JSON object instead of text");
 }
 
+namespace {
+
+// The diff image may not overwrite an input: the same file under another name (a link, "./",
+// "a/../") counts, so compare files, not strings. Empty when --diff names a new file.
+std::string diff_overwrites_input(const CompareArgs& args, const std::vector<std::string>& paths) {
+  if (args.diff_path.empty()) return {};
+  std::vector<std::string> inputs = paths;
+  inputs.push_back(args.candidate);
+  for (const std::string& input : inputs) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(args.diff_path, input, ec))
+      return "--diff " + args.diff_path + ": is the input " + input +
+             "; name a new file for the difference image";
+  }
+  return {};
+}
+
+// First matching baseline wins (later ones are not compared); otherwise the closest (fewest
+// failing pixels, then max error). Returns the index into `results`.
+std::size_t choose_baseline(const std::vector<std::string>& paths,
+                            const std::vector<Image8>& references, const Image8& candidate,
+                            const CompareOptions& opt, std::vector<Baseline>& results,
+                            std::optional<std::size_t>& matched) {
+  for (std::size_t i = 0; i < paths.size() && !matched; ++i) {
+    results.push_back({paths[i], render::compare_images(references[i], candidate, opt)});
+    if (results.back().result.pass) matched = i;
+  }
+  std::size_t chosen = matched.value_or(0);
+  if (!matched)
+    for (std::size_t i = 1; i < results.size(); ++i) {
+      const CompareResult &a = results[i].result, &b = results[chosen].result;
+      if (a.failing_pixels < b.failing_pixels ||
+          (a.failing_pixels == b.failing_pixels && a.max_error < b.max_error))
+        chosen = i;
+    }
+  return chosen;
+}
+
+void write_json_report(const CompareArgs& args, const Image8& candidate,
+                       const std::vector<Baseline>& results, const Baseline& best, bool matched,
+                       int code, std::ostream& out) {
+  const CompareOptions& opt = args.options;
+  nlohmann::json j = stats_json(best.result);
+  j["result"] = matched ? "pass" : "differ";
+  j["exit_code"] = code;
+  j["candidate"] = args.candidate;
+  j["reference"] = args.reference;
+  j["matched"] = matched ? nlohmann::json(best.path) : nlohmann::json(nullptr);
+  j["closest"] = best.path;
+  j["width"] = candidate.width;
+  j["height"] = candidate.height;
+  j["options"] = {{"threshold", opt.threshold},
+                  {"fail_percent", opt.fail_percent},
+                  {"hard_fail", opt.hard_fail}};
+  j["diff"] = args.diff_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.diff_path);
+  nlohmann::json list = nlohmann::json::array();
+  for (const Baseline& b : results) {
+    nlohmann::json entry = stats_json(b.result);
+    entry["path"] = b.path;
+    list.push_back(std::move(entry));
+  }
+  j["baselines"] = std::move(list);
+  out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+}
+
+void write_text_report(const CompareArgs& args, const Image8& candidate,
+                       const std::vector<Baseline>& results, const Baseline& best, bool matched,
+                       std::ostream& out) {
+  const CompareOptions& opt = args.options;
+  out << "candidate " << args.candidate << " (" << size_text(candidate) << ")\n";
+  for (const Baseline& b : results) {
+    const CompareResult& r = b.result;
+    out << "baseline  " << b.path << ": mean " << fmt("%.6f", r.mean_error) << "  max "
+        << fmt("%.4f", r.max_error) << "  PSNR " << psnr_text(r.psnr_db) << "  failing "
+        << fmt("%.3f", r.failing_percent) << " % (" << r.failing_pixels << " of " << r.pixels
+        << " px > " << fmt("%g", opt.threshold) << ")  -> "
+        << (r.pass ? std::string("match") : "differs: " + why_not(r, opt)) << "\n";
+  }
+  if (matched)
+    out << "PASS " << args.candidate << " matches " << best.path << "\n";
+  else
+    out << "FAIL " << args.candidate << " differs from "
+        << (results.size() > 1 ? "every baseline (closest: " + best.path + ")" : best.path) << "\n";
+  if (!args.diff_path.empty()) out << "diff      " << args.diff_path << "\n";
+}
+
+}  // namespace
+
 int run_compare(const CompareArgs& args, std::ostream& out, std::ostream& err) {
   const CompareOptions& opt = args.options;
   if (const std::string problem = validate(opt); !problem.empty())
@@ -128,20 +216,8 @@ int run_compare(const CompareArgs& args, std::ostream& out, std::ostream& err) {
                           " there",
                       out, err);
   }
-  // The diff image may not overwrite an input: the same file under another name (a link, "./",
-  // "a/../") counts, so compare files, not strings.
-  if (!args.diff_path.empty()) {
-    std::vector<std::string> inputs = paths;
-    inputs.push_back(args.candidate);
-    for (const std::string& input : inputs) {
-      std::error_code ec;
-      if (std::filesystem::equivalent(args.diff_path, input, ec))
-        return fail_input(args,
-                          "--diff " + args.diff_path + ": is the input " + input +
-                              "; name a new file for the difference image",
-                          out, err);
-    }
-  }
+  if (const std::string problem = diff_overwrites_input(args, paths); !problem.empty())
+    return fail_input(args, problem, out, err);
   Image8 candidate;
   std::vector<Image8> references;
   try {
@@ -157,21 +233,9 @@ int run_compare(const CompareArgs& args, std::ostream& out, std::ostream& err) {
                             args.candidate + " is " + size_text(candidate),
                         out, err);
 
-  // First matching baseline wins; otherwise the closest (fewest failing pixels, then max error).
   std::vector<Baseline> results;
   std::optional<std::size_t> matched;
-  for (std::size_t i = 0; i < paths.size() && !matched; ++i) {
-    results.push_back({paths[i], render::compare_images(references[i], candidate, opt)});
-    if (results.back().result.pass) matched = i;
-  }
-  std::size_t chosen = matched.value_or(0);
-  if (!matched)
-    for (std::size_t i = 1; i < results.size(); ++i) {
-      const CompareResult &a = results[i].result, &b = results[chosen].result;
-      if (a.failing_pixels < b.failing_pixels ||
-          (a.failing_pixels == b.failing_pixels && a.max_error < b.max_error))
-        chosen = i;
-    }
+  const std::size_t chosen = choose_baseline(paths, references, candidate, opt, results, matched);
   const Baseline& best = results[chosen];
 
   if (!args.diff_path.empty()) {
@@ -186,46 +250,10 @@ int run_compare(const CompareArgs& args, std::ostream& out, std::ostream& err) {
   }
 
   const int code = matched ? 0 : 1;
-  if (args.json) {
-    nlohmann::json j = stats_json(best.result);
-    j["result"] = matched ? "pass" : "differ";
-    j["exit_code"] = code;
-    j["candidate"] = args.candidate;
-    j["reference"] = args.reference;
-    j["matched"] = matched ? nlohmann::json(best.path) : nlohmann::json(nullptr);
-    j["closest"] = best.path;
-    j["width"] = candidate.width;
-    j["height"] = candidate.height;
-    j["options"] = {{"threshold", opt.threshold},
-                    {"fail_percent", opt.fail_percent},
-                    {"hard_fail", opt.hard_fail}};
-    j["diff"] = args.diff_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.diff_path);
-    nlohmann::json list = nlohmann::json::array();
-    for (const Baseline& b : results) {
-      nlohmann::json entry = stats_json(b.result);
-      entry["path"] = b.path;
-      list.push_back(std::move(entry));
-    }
-    j["baselines"] = std::move(list);
-    out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-    return code;
-  }
-
-  out << "candidate " << args.candidate << " (" << size_text(candidate) << ")\n";
-  for (const Baseline& b : results) {
-    const CompareResult& r = b.result;
-    out << "baseline  " << b.path << ": mean " << fmt("%.6f", r.mean_error) << "  max "
-        << fmt("%.4f", r.max_error) << "  PSNR " << psnr_text(r.psnr_db) << "  failing "
-        << fmt("%.3f", r.failing_percent) << " % (" << r.failing_pixels << " of " << r.pixels
-        << " px > " << fmt("%g", opt.threshold) << ")  -> "
-        << (r.pass ? std::string("match") : "differs: " + why_not(r, opt)) << "\n";
-  }
-  if (matched)
-    out << "PASS " << args.candidate << " matches " << best.path << "\n";
+  if (args.json)
+    write_json_report(args, candidate, results, best, matched.has_value(), code, out);
   else
-    out << "FAIL " << args.candidate << " differs from "
-        << (results.size() > 1 ? "every baseline (closest: " + best.path + ")" : best.path) << "\n";
-  if (!args.diff_path.empty()) out << "diff      " << args.diff_path << "\n";
+    write_text_report(args, candidate, results, best, matched.has_value(), out);
   return code;
 }
 

@@ -7,9 +7,9 @@
 #include <memory>
 #include <vector>
 
+#include "mesh/mesh.h"
 #include "scenes/scene.h"
 #include "sim/simulation.h"
-#include "mesh/mesh.h"
 
 namespace wcsph::scenes {
 

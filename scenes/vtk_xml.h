@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
+#include "mesh/mesh.h"
 #include "scenes/axes.h"
 #include "sim/simulation.h"
-#include "mesh/mesh.h"
 
 namespace wcsph::scenes {
 
@@ -24,8 +24,7 @@ void write_particles_vtp(const std::filesystem::path& path, const sim::Snapshot&
 
 // Triangles (Polys) with the point array normals, in the file axes `up`. `time` goes into the
 // field data as TimeValue so the file alone still knows its time.
-void write_mesh_vtp(const std::filesystem::path& path, const Mesh& mesh, double time,
-                    UpAxis up);
+void write_mesh_vtp(const std::filesystem::path& path, const Mesh& mesh, double time, UpAxis up);
 
 // A .pvd collection: one DataSet per frame with its time; the file names are relative to the
 // collection's folder. Rewritten whole (atomically) on every add, so a killed run leaves a valid
