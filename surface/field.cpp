@@ -120,23 +120,20 @@ void clip_block(float* v, const Eigen::Vector3i& o, float cell, float iso,
 
 }  // namespace
 
-SparseField evaluate_field(const Splats& splats, float cell, float iso, const Container& container,
-                           float clip_length) {
-  SparseField f;
-  f.cell = cell;
-  const std::size_t n = splats.size();
-  if (n == 0) return f;
-  const float inv = 1.0f / cell;
+namespace {
 
-  // particles binned by the block holding their centre; kernels copied in bin order
-  const PointBins bins = bin_points(splats.centers, cell * kBlock);
-  const std::size_t nb = bins.bins();
-  struct Kernel {
-    Eigen::Matrix3f G;
-    Eigen::Vector3f c;
-    float amp;
-    Footprint foot;  // lattice points covered
-  };
+// A particle's kernel as the gather reads it, in bin order.
+struct Kernel {
+  Eigen::Matrix3f G;
+  Eigen::Vector3f c;
+  float amp;
+  Footprint foot;  // lattice points covered
+};
+
+// The kernels copied in bin order, each with the lattice points it covers.
+std::unique_ptr<Kernel[]> kernels_in_bin_order(const Splats& splats, const PointBins& bins,
+                                               float inv) {
+  const std::size_t n = splats.size();
   std::unique_ptr<Kernel[]> kern(new Kernel[n]);  // filled below, in parallel
   const bool all_isotropic = splats.G.empty();
   const Eigen::Matrix3f G_iso = Eigen::Matrix3f::Identity() / splats.support;
@@ -155,8 +152,16 @@ SparseField evaluate_field(const Splats& splats, float cell, float iso, const Co
     }
   });
 
-  // blocks reached by each bin's kernels (one extra sample towards -x, -y, -z)
-  std::vector<Eigen::Vector3i> bmin(nb), bmax(nb);
+  return kern;
+}
+
+// The blocks reached by each bin's kernels (one extra sample towards -x, -y, -z), as the box
+// [bmin, bmax] of block coordinates; returns the largest reach of any bin, in blocks.
+int block_reach(const PointBins& bins, const Kernel* kern, std::vector<Eigen::Vector3i>& bmin,
+                std::vector<Eigen::Vector3i>& bmax) {
+  const std::size_t nb = bins.bins();
+  bmin.resize(nb);
+  bmax.resize(nb);
   std::vector<int> reach(nb, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 64), [&](const auto& r) {
     for (std::size_t b = r.begin(); b < r.end(); ++b) {
@@ -182,6 +187,13 @@ SparseField evaluate_field(const Splats& splats, float cell, float iso, const Co
   });
   const int reach_max = *std::max_element(reach.begin(), reach.end());
 
+  return reach_max;
+}
+
+// The keys of every block some kernel reaches, each once, in first-reached order.
+std::vector<std::uint64_t> reached_blocks(const std::vector<Eigen::Vector3i>& bmin,
+                                          const std::vector<Eigen::Vector3i>& bmax) {
+  const std::size_t nb = bmin.size();
   std::vector<std::uint64_t> keys;
   {
     KeyMap seen(4 * nb);
@@ -196,6 +208,24 @@ SparseField evaluate_field(const Splats& splats, float cell, float iso, const Co
             }
           }
   }
+  return keys;
+}
+
+}  // namespace
+
+SparseField evaluate_field(const Splats& splats, float cell, float iso, const Container& container,
+                           float clip_length) {
+  SparseField f;
+  f.cell = cell;
+  if (splats.size() == 0) return f;
+  const float inv = 1.0f / cell;
+
+  // particles binned by the block holding their centre; kernels copied in bin order
+  const PointBins bins = bin_points(splats.centers, cell * kBlock);
+  const std::unique_ptr<Kernel[]> kern = kernels_in_bin_order(splats, bins, inv);
+  std::vector<Eigen::Vector3i> bmin, bmax;
+  const int reach_max = block_reach(bins, kern.get(), bmin, bmax);
+  std::vector<std::uint64_t> keys = reached_blocks(bmin, bmax);
   sort_unique(keys);
   f.map = index_sorted_keys(keys);
   const std::size_t nblocks = keys.size();
